@@ -1,0 +1,58 @@
+#include "models/core/clock.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace dm642 {
+
+namespace {
+constexpr uint64_t kPsPerSecond = 1'000'000'000'000ULL;
+using u128 = unsigned __int128;
+}  // namespace
+
+ClockDomain::ClockDomain(std::string name, uint64_t frequency_hz)
+    : name_(std::move(name)), frequency_hz_(frequency_hz) {
+    if (frequency_hz_ == 0) {
+        throw std::invalid_argument("clock " + name_ + ": frequency must be positive");
+    }
+}
+
+sc_core::sc_time ClockDomain::time_of_cycle(uint64_t cycles) const {
+    // Rounded up: the first picosecond at or after the true edge, so cycle_at() inverts it.
+    const u128 ps = (static_cast<u128>(cycles) * kPsPerSecond + frequency_hz_ - 1) / frequency_hz_;
+    return from_ps(static_cast<uint64_t>(ps));
+}
+
+uint64_t ClockDomain::cycle_at(const sc_core::sc_time& t) const {
+    const u128 cycles = static_cast<u128>(to_ps(t)) * frequency_hz_ / kPsPerSecond;
+    return static_cast<uint64_t>(cycles);
+}
+
+uint64_t ClockDomain::next_cycle_at_or_after(const sc_core::sc_time& t) const {
+    uint64_t c = cycle_at(t);
+    if (time_of_cycle(c) < t) ++c;
+    return c;
+}
+
+sc_core::sc_time ClockDomain::delay_for(const sc_core::sc_time& now, uint64_t cycles) const {
+    return time_of_cycle(next_cycle_at_or_after(now) + cycles) - now;
+}
+
+uint64_t to_ps(const sc_core::sc_time& t) { return t.value(); }
+
+sc_core::sc_time from_ps(uint64_t ps) { return sc_core::sc_time::from_value(ps); }
+
+void check_time_resolution() {
+    if (sc_core::sc_get_time_resolution() != sc_core::sc_time(1, sc_core::SC_PS)) {
+        throw std::logic_error("the platform needs a 1 ps SystemC time resolution");
+    }
+}
+
+uint64_t mhz_to_hz(double mhz) {
+    if (!(mhz > 0.0) || !std::isfinite(mhz)) {
+        throw std::invalid_argument("clock frequency must be a positive number of MHz");
+    }
+    return static_cast<uint64_t>(std::llround(mhz * 1e6));
+}
+
+}  // namespace dm642

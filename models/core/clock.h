@@ -1,0 +1,47 @@
+// Clock domains with integer cycle counts. Every model keeps time as 64-bit cycle counts and
+// derives sc_time from the absolute count, so no rounding error accumulates: 1/600 MHz is
+// 1666.67 ps, and adding a rounded period 10^6 times would drift by 0.33 us.
+#pragma once
+
+#include <systemc>
+
+#include <cstdint>
+#include <string>
+
+namespace dm642 {
+
+class ClockDomain {
+public:
+    // frequency_hz must be positive; the constructor throws std::invalid_argument otherwise.
+    ClockDomain(std::string name, uint64_t frequency_hz);
+
+    const std::string& name() const { return name_; }
+    uint64_t frequency_hz() const { return frequency_hz_; }
+
+    // Time (from t = 0) at which cycle number `cycles` begins: ceil(cycles * 1e12 / f) ps.
+    sc_core::sc_time time_of_cycle(uint64_t cycles) const;
+    // Index of the cycle that is running at time t (floor).
+    uint64_t cycle_at(const sc_core::sc_time& t) const;
+    // First cycle boundary at or after t.
+    uint64_t next_cycle_at_or_after(const sc_core::sc_time& t) const;
+    // Delay from `now` until `cycles` full cycles after the next cycle boundary at or after now.
+    // Models use this to wait for "N cycles from here" without drift.
+    sc_core::sc_time delay_for(const sc_core::sc_time& now, uint64_t cycles) const;
+    // Duration of `cycles` cycles measured from t = 0 (same as time_of_cycle).
+    sc_core::sc_time duration(uint64_t cycles) const { return time_of_cycle(cycles); }
+
+private:
+    std::string name_;
+    uint64_t frequency_hz_;
+};
+
+// Picoseconds in an sc_time; the platform runs at the default 1 ps resolution (checked at
+// elaboration by check_time_resolution()).
+uint64_t to_ps(const sc_core::sc_time& t);
+sc_core::sc_time from_ps(uint64_t ps);
+// Throws std::logic_error unless the kernel's time resolution is 1 ps.
+void check_time_resolution();
+
+uint64_t mhz_to_hz(double mhz);
+
+}  // namespace dm642

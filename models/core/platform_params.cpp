@@ -1,0 +1,102 @@
+// The declared parameters (DESIGN.md 5.2 names first). Each row: name, type, default, unit,
+// range, description, source. "assumption:" marks values the sources did not give; their
+// defaults are documented in docs/parameters.md and may be swept like any other.
+#include "models/core/params.h"
+
+namespace dm642 {
+
+namespace {
+
+ParamSpec num(std::string name, ParamType type, std::string def, std::string unit, double min,
+              double max, std::string description, std::string source) {
+    ParamSpec s;
+    s.name = std::move(name);
+    s.type = type;
+    s.default_value = std::move(def);
+    s.unit = std::move(unit);
+    s.min = min;
+    s.max = max;
+    s.description = std::move(description);
+    s.source = std::move(source);
+    return s;
+}
+
+ParamSpec choice(std::string name, ParamType type, std::string def, std::string unit,
+                 std::vector<std::string> choices, std::string description, std::string source) {
+    ParamSpec s = num(std::move(name), type, std::move(def), std::move(unit), 0, 0,
+                      std::move(description), std::move(source));
+    s.choices = std::move(choices);
+    return s;
+}
+
+ParamSchema build_schema() {
+    using T = ParamType;
+    ParamSchema s;
+    // --- CPU and clocks
+    s.add(num("cpu.clock_mhz", T::kDouble, "600", "MHz", 1, 2000, "C64x core clock",
+              "dm642-facts.md 1 (S1, S3: 600 MHz grade; 500 and 720 MHz grades exist)"));
+    s.add(num("emif.clock_mhz", T::kDouble, "133", "MHz", 1, 400, "EMIF A clock (ECLKOUT)",
+              "assumption: not found; EVM SDTIM PERIOD 2075 gives 15.6 us at 133 MHz (S16)"));
+    s.add(choice("emif.width_bits", T::kInt, "64", "bits", {"8", "16", "32", "64"},
+                 "EMIF A data bus width", "dm642-facts.md 3 (S1, S2, S6)"));
+    // --- SDRAM on CE0
+    s.add(num("sdram.size_mb", T::kInt, "32", "MiB", 1, 1024, "SDRAM size on CE0",
+              "assumption: EVM-class board"));
+    s.add(choice("sdram.banks", T::kInt, "4", "", {"2", "4"}, "SDRAM banks (SDCTL.SDBSZ)",
+                 "dm642-facts.md 3 (S16 SDCTL 0x57115000)"));
+    s.add(num("sdram.row_bits", T::kInt, "12", "bits", 11, 13, "row address bits (SDCTL.SDRSZ)",
+              "dm642-facts.md 3 (S16)"));
+    s.add(num("sdram.col_bits", T::kInt, "8", "bits", 8, 10, "column address bits (SDCTL.SDCSZ)",
+              "dm642-facts.md 3 (S16)"));
+    s.add(choice("sdram.cas_latency", T::kInt, "3", "ECLK cycles", {"2", "3"},
+                 "CAS latency (SDEXT.TCL)", "dm642-facts.md 3 (S16 SDEXT 0x001FAF4D: TCL=1 -> 3)"));
+    s.add(num("sdram.trcd", T::kInt, "2", "ECLK cycles", 1, 16, "ACTV to READ/WRITE (SDCTL.TRCD+1)",
+              "dm642-facts.md 3 (S16 TRCD field 1; field+1 convention is an assumption)"));
+    s.add(num("sdram.trp", T::kInt, "2", "ECLK cycles", 1, 16, "precharge to ACTV (SDCTL.TRP+1)",
+              "dm642-facts.md 3 (S16 TRP field 1; field+1 convention is an assumption)"));
+    s.add(num("sdram.trc", T::kInt, "6", "ECLK cycles", 1, 16, "refresh to ACTV (SDCTL.TRC+1)",
+              "dm642-facts.md 3 (S16 TRC field 5; field+1 convention is an assumption)"));
+    s.add(num("sdram.refresh_us", T::kDouble, "15.6", "us", 0.5, 1000,
+              "auto-refresh interval (SDTIM.PERIOD / ECLK)", "dm642-facts.md 3 (S16, derived)"));
+    // --- Caches
+    s.add(choice("l2.cache_kb", T::kInt, "64", "KiB", {"0", "32", "64", "128", "256"},
+                 "L2 cache part of the 256 KiB L2 (rest is SRAM)",
+                 "dm642-facts.md 2 (S6 CACHE_L2Mode); default 64 is an assumption"));
+    // --- Video ports
+    s.add(num("vp.fifo_bytes", T::kInt, "5120", "bytes", 256, 1 << 20,
+              "capture FIFO per port (Y/Cb/Cr split 2:1:1)", "dm642-facts.md 5 (S12 p.47-48)"));
+    s.add(num("vp.threshold_bytes", T::kInt, "360", "bytes", 8, 1 << 20,
+              "Y FIFO level that raises the capture EDMA event (VCTHRLD x 8); default one "
+              "scaled line",
+              "dm642-facts.md 5 (S6, S12, S14 one line per event)"));
+    s.add(choice("vp.scale_half", T::kBool, "true", "", {}, "hardware 1/2 scaling 720 -> 360",
+                 "paper 2; dm642-facts.md 5 (S12 p.88)"));
+    // --- EDMA
+    s.add(choice("edma.vp_priority", T::kChoice, "medium", "", {"urgent", "high", "medium", "low"},
+                 "transfer priority queue of the capture channels",
+                 "dm642-facts.md 4 (S6 OPT.PRI; S14 example uses MEDIUM)"));
+    s.add(choice("edma.enabled", T::kBool, "true", "", {}, "EDMA transfer controller enabled",
+                 "testbench switch"));
+    // --- Algorithm (paper 4.1)
+    s.add(num("algo.window", T::kInt, "15", "pixels", 3, 63, "SAD window side (odd)",
+              "paper 4.1"));
+    s.add(num("algo.min_disparity", T::kInt, "0", "pixels", 0, 1024, "smallest disparity searched",
+              "paper 4.1"));
+    s.add(num("algo.max_disparity", T::kInt, "48", "pixels", 0, 1024, "largest disparity searched",
+              "paper 4.1"));
+    // --- Checks and run control
+    s.add(num("budget.frame_ms", T::kDouble, "39", "ms", 0.001, 1e6,
+              "ranging time budget per frame", "paper 4.2 Table 3 (about 39 ms)"));
+    s.add(num("run.frames", T::kInt, "0", "frames", 0, 1000000,
+              "frames to simulate; 0 = every frame of the scenario", "testbench switch"));
+    return s;
+}
+
+}  // namespace
+
+const ParamSchema& platform_param_schema() {
+    static const ParamSchema schema = build_schema();
+    return schema;
+}
+
+}  // namespace dm642

@@ -1,0 +1,13 @@
+#include "tb/cli/commands.h"
+
+namespace dm642::cli {
+
+Command add_params_command(CLI::App& app);
+
+std::vector<Command> add_all_commands(CLI::App& app) {
+    std::vector<Command> commands;
+    commands.push_back(add_params_command(app));
+    return commands;
+}
+
+}  // namespace dm642::cli

@@ -1,0 +1,40 @@
+// dm642tb: one binary, subcommands (DESIGN.md 5.1). This file only parses and dispatches; the
+// work is in tb/ and kernels/, and every error becomes one line and an exit code.
+#include <exception>
+#include <iostream>
+
+#include "kernels/errors.h"
+#include "tb/cli/commands.h"
+
+int main(int argc, char** argv) {
+    using namespace dm642::cli;
+    CLI::App app{"dm642tb - virtual DM642 stereo range-finding testbench"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", "dm642tb 0.1.0");
+    std::vector<Command> commands = add_all_commands(app);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        print_error(std::string(e.what()) + " (see dm642tb --help)");
+        return kExitBadInput;
+    }
+    try {
+        for (Command& command : commands) {
+            if (command.app->parsed()) return command.run();
+        }
+        print_error("no subcommand given (see dm642tb --help)");
+        return kExitBadInput;
+    } catch (const dm642::InputError& e) {
+        print_error(e.what());
+        return kExitBadInput;
+    } catch (const std::exception& e) {
+        print_error(std::string("internal error: ") + e.what());
+        return kExitInternalError;
+    }
+}

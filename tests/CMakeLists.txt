@@ -1,0 +1,30 @@
+# Tiers of DESIGN.md 6: unit/ (no sc_start), models/ (one bench per executable, sc_start once),
+# system/ (the dm642tb binary on scenarios). gtest_discover_tests runs every TEST in its own
+# process, so no test sees another's SystemC kernel state.
+set(DM642_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+add_library(dm642_test_main STATIC support/systemc_test_main.cpp)
+target_link_libraries(dm642_test_main PUBLIC dm642_systemc GTest::gtest GTest::gmock)
+target_include_directories(dm642_test_main PUBLIC ${PROJECT_SOURCE_DIR})
+dm642_target(dm642_test_main)
+
+# dm642_add_gtest(NAME SOURCES a.cpp b.cpp LIBS lib... [TIMEOUT s])
+function(dm642_add_gtest name)
+    cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+    if(NOT ARG_TIMEOUT)
+        set(ARG_TIMEOUT 60)
+    endif()
+    add_executable(${name} ${ARG_SOURCES})
+    target_link_libraries(${name} PRIVATE dm642_test_main ${ARG_LIBS})
+    target_compile_definitions(${name} PRIVATE DM642_TEST_DATA="${DM642_TEST_DATA}"
+                                               DM642_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    dm642_target(${name})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+endfunction()
+
+# Each folder owns its CMakeLists.txt; a folder joins once it has one.
+foreach(folder IN ITEMS unit/core unit/kernels unit/c64x models system bench)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/CMakeLists.txt)
+        add_subdirectory(${folder})
+    endif()
+endforeach()

@@ -1,0 +1,3 @@
+dm642_add_gtest(test_core_clock SOURCES test_clock.cpp LIBS dm642_model_core)
+dm642_add_gtest(test_core_peripheral SOURCES test_peripheral.cpp LIBS dm642_model_core)
+dm642_add_gtest(test_core_params SOURCES test_params.cpp LIBS dm642_model_core)
