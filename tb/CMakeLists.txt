@@ -1,10 +1,18 @@
 # The testbench: firmware, scenario loader, checkers, reports and the dm642tb CLI.
-# Subcommands live in tb/cli/cmd_<name>.cpp; main.cpp only dispatches.
-add_executable(dm642tb
-    cli/main.cpp
-    cli/cli_support.cpp
-    cli/commands.cpp
-    cli/cmd_params.cpp
-)
-target_link_libraries(dm642tb PRIVATE dm642_models dm642_kernels dm642_cli11 fmt::fmt)
+# Subcommands live in tb/cli/cmd_<name>.cpp (registered in tb/cli/commands.cpp); main.cpp only
+# dispatches. Everything except main.cpp is the dm642_tb library, so tests can link it.
+file(GLOB DM642_TB_SOURCES CONFIGURE_DEPENDS
+    ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/firmware/*.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/scenario/*.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/check/*.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/report/*.cpp)
+list(REMOVE_ITEM DM642_TB_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
+add_library(dm642_tb STATIC ${DM642_TB_SOURCES})
+target_include_directories(dm642_tb PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(dm642_tb PUBLIC dm642_models dm642_kernels dm642_cli11 fmt::fmt)
+dm642_target(dm642_tb)
+
+add_executable(dm642tb cli/main.cpp)
+target_link_libraries(dm642tb PRIVATE dm642_tb)
 dm642_target(dm642tb)

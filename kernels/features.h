@@ -1,0 +1,14 @@
+// Feature (edge) pixel selection on the improved-Sobel magnitude; the threshold is documented
+// in docs/kernels.md.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+
+namespace dm642 {
+
+// magnitude CV_16UC1 -> mask CV_8UC1 (255 = feature). Returns the number of features.
+int64_t select_features(const cv::Mat& magnitude, int threshold, cv::Mat& mask);
+
+}  // namespace dm642

@@ -1,0 +1,76 @@
+// The host ("general PC") ranging pipeline of the paper: Gaussian -> improved Sobel -> feature
+// selection -> SAD matching (left and right reference) -> confidence filter (eq. 11) ->
+// left-right consistency (eq. 12-13). Triangulation is separate (kernels/triangulation.h)
+// because it needs a calibration. Each stage is also callable on its own, which is how the
+// firmware on the modelled C64x runs it (one kernel at a time, charged by the cycle model).
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace dm642 {
+
+struct PipelineParams {
+    int gauss_size = 5;
+    double gauss_sigma = 1.0;
+    int window = 15;         // SAD window side, odd
+    int min_disparity = 0;
+    int max_disparity = 48;  // inclusive
+    int edge_threshold = 0;  // 0 = the documented default for the image (see docs/kernels.md)
+    bool dense = false;      // match every pixel, not only features
+    bool subpixel = true;    // parabola fit on the SAD minimum
+    int uniqueness_pct = 15;
+    int confidence_region = 0;        // side of the eq. 11 regions; 0 = documented default
+    double confidence_threshold = 0;  // 0 = documented default
+    double confidence_delta = 0.01;   // eq. 11 delta
+    int lr_max_diff = 1;              // eq. 13
+};
+
+// What each stage processed in this frame: the C64x cycle model takes its trip counts here.
+struct PipelineWorkload {
+    int width = 0;
+    int height = 0;
+    int gauss_taps = 0;
+    int window = 0;
+    int disparities = 0;               // max - min + 1
+    int64_t feature_pixels = 0;        // features selected in the left image
+    int64_t right_feature_pixels = 0;  // features selected in the right image
+    int64_t left_searches = 0;         // pixels where the left-reference search ran
+    int64_t right_searches = 0;        // pixels where the right-reference search ran
+    int64_t left_matches = 0;          // pixels with a left-reference disparity
+    int64_t confidence_regions = 0;
+    int64_t valid_after_confidence = 0;
+    int64_t valid_after_lr = 0;
+};
+
+struct StageTiming {
+    std::string name;  // "gaussian", "sobel", "features", "match_left", "match_right",
+                       // "confidence", "left_right", ...
+    double ms = 0;
+};
+
+// Disparity maps are CV_32FC1, left view, with kNoDisparity where there is none.
+constexpr float kNoDisparity = -1.0f;
+
+struct PipelineResult {
+    cv::Mat disparity;            // final (after both filters)
+    cv::Mat raw_disparity;        // matching only (paper Fig. 9b)
+    cv::Mat after_confidence;     // after the confidence filter (Fig. 9c)
+    cv::Mat left_filtered;        // Gaussian output, left (Fig. 9a)
+    cv::Mat feature_mask;         // CV_8UC1, 255 = feature (left)
+    std::vector<StageTiming> timing;
+    PipelineWorkload workload;
+};
+
+// left, right: CV_8UC1 of the same size (throws InputError on mismatch, bad params).
+PipelineResult run_pipeline(const cv::Mat& left, const cv::Mat& right,
+                            const PipelineParams& params);
+
+// Throws InputError naming the parameter when params cannot run on an image of this size
+// (even window, window larger than the image, disparity range beyond the width, ...).
+void validate_pipeline_params(const PipelineParams& params, int width, int height);
+
+}  // namespace dm642

@@ -1,0 +1,1 @@
+// C64x core model: see core.h (issue 3).

@@ -1,0 +1,1 @@
+// C64x cycle cost model: see cost_model.h (issue 4).
