@@ -22,9 +22,13 @@ function(dm642_add_gtest name)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
 endfunction()
 
-# Each folder owns its CMakeLists.txt; a folder joins once it has one.
-foreach(folder IN ITEMS unit/core unit/kernels unit/c64x models system bench)
-    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/CMakeLists.txt)
+# Each folder owns its CMakeLists.txt; a folder joins once it has one:
+# unit/<area>/, models/<model>/, system/, bench/ (benchmarks: built, not run by ctest).
+file(GLOB test_folders LIST_DIRECTORIES true CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/unit/* ${CMAKE_CURRENT_SOURCE_DIR}/models/*)
+list(APPEND test_folders ${CMAKE_CURRENT_SOURCE_DIR}/system ${CMAKE_CURRENT_SOURCE_DIR}/bench)
+foreach(folder IN LISTS test_folders)
+    if(EXISTS ${folder}/CMakeLists.txt)
         add_subdirectory(${folder})
     endif()
 endforeach()
