@@ -1,0 +1,152 @@
+// Classic and 8-direction Sobel on 8-bit images with BORDER_REFLECT_101. Each source row is
+// copied once into a 1-pixel padded line (a ring of three), so the inner loops read plain
+// arrays without border tests and GCC vectorises them in int16 lanes.
+#include "kernels/sobel.h"
+
+#include "kernels/gaussian.h"
+
+#include <stdexcept>
+#include <vector>
+
+namespace dm642 {
+
+namespace {
+
+void check_src(const cv::Mat& src, const char* who) {
+    if (src.empty() || src.type() != CV_8UC1) {
+        throw std::invalid_argument(std::string(who) + ": src must be a non-empty CV_8UC1 image");
+    }
+}
+
+// Three padded lines (rows y-1, y, y+1 of the source, reflected at the image edges), each
+// w + 2 samples long: line[0] is column -1.
+class PaddedRows {
+public:
+    explicit PaddedRows(const cv::Mat& src) : src_(src), w_(src.cols), buf_(3 * (w_ + 2)) {}
+
+    // Padded line for source row y (already reflected into range).
+    const uint8_t* line(int slot) const { return buf_.data() + slot * (w_ + 2); }
+
+    void load(int y) {
+        const int h = src_.rows;
+        for (int i = 0; i < 3; ++i)
+            fill(i, reflect_101(y - 1 + i, h));
+    }
+
+private:
+    void fill(int slot, int row) {
+        const uint8_t* s = src_.ptr<uint8_t>(row);
+        uint8_t* d = buf_.data() + slot * (w_ + 2);
+        for (int x = 0; x < w_; ++x)
+            d[x + 1] = s[x];
+        d[0] = s[reflect_101(-1, w_)];
+        d[w_ + 1] = s[reflect_101(w_, w_)];
+    }
+
+    const cv::Mat& src_;
+    int w_;
+    std::vector<uint8_t> buf_;
+};
+
+}  // namespace
+
+void sobel_classic(const cv::Mat& src, cv::Mat& gx, cv::Mat& gy) {
+    check_src(src, "sobel_classic");
+    const int w = src.cols;
+    const int h = src.rows;
+    // Outputs are allocated fresh so that gx or gy aliasing src cannot corrupt the input
+    // while it is still being read.
+    cv::Mat ox(h, w, CV_16SC1);
+    cv::Mat oy(h, w, CV_16SC1);
+    PaddedRows rows(src);
+    for (int y = 0; y < h; ++y) {
+        rows.load(y);
+        const uint8_t* up = rows.line(0);
+        const uint8_t* mid = rows.line(1);
+        const uint8_t* dn = rows.line(2);
+        int16_t* px = ox.ptr<int16_t>(y);
+        int16_t* py = oy.ptr<int16_t>(y);
+        for (int x = 0; x < w; ++x) {
+            const int16_t a = up[x], b = up[x + 1], c = up[x + 2];
+            const int16_t d = mid[x], f = mid[x + 2];
+            const int16_t g = dn[x], hh = dn[x + 1], i = dn[x + 2];
+            px[x] = static_cast<int16_t>((c + 2 * f + i) - (a + 2 * d + g));
+            py[x] = static_cast<int16_t>((g + 2 * hh + i) - (a + 2 * b + c));
+        }
+    }
+    gx = ox;
+    gy = oy;
+}
+
+const std::array<DirectionalMask, 8>& directional_masks() {
+    // Built, not typed in: the ring of the 8 outer positions, counter-clockwise from the
+    // right-hand neighbour as seen on screen (row 0 at the top), carries the 0-degree mask's
+    // coefficients 2, 1, 0, -1, -2, -1, 0, 1; mask k is that ring turned k steps.
+    static const std::array<DirectionalMask, 8> masks = [] {
+        constexpr int ring_row[8] = {1, 0, 0, 0, 1, 2, 2, 2};
+        constexpr int ring_col[8] = {2, 2, 1, 0, 0, 0, 1, 2};
+        constexpr int ring_coef[8] = {2, 1, 0, -1, -2, -1, 0, 1};
+        std::array<DirectionalMask, 8> m{};
+        for (int k = 0; k < 8; ++k) {
+            m[k][1][1] = 0;
+            for (int p = 0; p < 8; ++p)
+                m[k][ring_row[p]][ring_col[p]] = ring_coef[(p - k + 8) % 8];
+        }
+        return m;
+    }();
+    return masks;
+}
+
+void sobel_8dir(const cv::Mat& src, cv::Mat& magnitude, cv::Mat& direction) {
+    check_src(src, "sobel_8dir");
+    const int w = src.cols;
+    const int h = src.rows;
+    cv::Mat mag(h, w, CV_16UC1);
+    cv::Mat dir(h, w, CV_8UC1);
+    PaddedRows rows(src);
+    for (int y = 0; y < h; ++y) {
+        rows.load(y);
+        const uint8_t* up = rows.line(0);
+        const uint8_t* mid = rows.line(1);
+        const uint8_t* dn = rows.line(2);
+        uint16_t* pm = mag.ptr<uint16_t>(y);
+        uint8_t* pd = dir.ptr<uint8_t>(y);
+        for (int x = 0; x < w; ++x) {
+            // Neighbourhood  a b c / d . f / g h i. With u = f - d, v = b - h, p = c - g,
+            // q = a - i the four independent responses (masks 0..3) share these differences;
+            // masks 4..7 are their negatives (mask k+4 = -mask k).
+            const int16_t a = up[x], b = up[x + 1], c = up[x + 2];
+            const int16_t d = mid[x], f = mid[x + 2];
+            const int16_t g = dn[x], hh = dn[x + 1], i = dn[x + 2];
+            const int16_t u = static_cast<int16_t>(f - d);
+            const int16_t v = static_cast<int16_t>(b - hh);
+            const int16_t p = static_cast<int16_t>(c - g);
+            const int16_t q = static_cast<int16_t>(a - i);
+            const int16_t r0 = static_cast<int16_t>(p - q + 2 * u);
+            const int16_t r1 = static_cast<int16_t>(u + v + 2 * p);
+            const int16_t r2 = static_cast<int16_t>(p + q + 2 * v);
+            const int16_t r3 = static_cast<int16_t>(v - u + 2 * q);
+            // First maximum in index order 0..7 wins: strict '>' keeps the lower index on ties.
+            int16_t best = r0;
+            uint8_t k = 0;
+            const int16_t rest[7] = {r1,
+                                     r2,
+                                     r3,
+                                     static_cast<int16_t>(-r0),
+                                     static_cast<int16_t>(-r1),
+                                     static_cast<int16_t>(-r2),
+                                     static_cast<int16_t>(-r3)};
+            for (int j = 0; j < 7; ++j) {
+                const bool better = rest[j] > best;
+                best = better ? rest[j] : best;
+                k = better ? static_cast<uint8_t>(j + 1) : k;
+            }
+            pm[x] = static_cast<uint16_t>(best);
+            pd[x] = k;
+        }
+    }
+    magnitude = mag;
+    direction = dir;
+}
+
+}  // namespace dm642
