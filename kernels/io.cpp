@@ -1,0 +1,163 @@
+#include "kernels/io.h"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+#include <system_error>
+#include <vector>
+
+#include "kernels/errors.h"
+
+namespace dm642 {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string temp_path_for(const std::string& path) {
+    return path + ".tmp." + std::to_string(static_cast<long>(::getpid()));
+}
+
+// Writes bytes to a temporary file beside path, flushes, then renames into place.
+void write_bytes_atomic(const std::string& path, const char* data, size_t size) {
+    const std::string tmp = temp_path_for(path);
+    std::FILE* file = std::fopen(tmp.c_str(), "wb");
+    if (file == nullptr) {
+        throw_input_error(path, "",
+                          std::string("cannot create output file: ") + std::strerror(errno));
+    }
+    const bool written = std::fwrite(data, 1, size, file) == size;
+    const bool flushed = std::fflush(file) == 0;
+    const bool closed = std::fclose(file) == 0;
+    if (!written || !flushed || !closed) {
+        std::remove(tmp.c_str());
+        throw_input_error(path, "", "cannot write output file (disk full?)");
+    }
+    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+        const int err = errno;
+        std::remove(tmp.c_str());
+        throw_input_error(path, "",
+                          std::string("cannot rename output into place: ") + std::strerror(err));
+    }
+}
+
+}  // namespace
+
+cv::Mat load_grey_image(const std::string& path, const std::string& role) {
+    std::error_code ec;
+    if (path.empty())
+        throw_input_error("", role, "no image file given");
+    if (!fs::exists(path, ec))
+        throw_input_error(path, role, "image file does not exist");
+    if (!fs::is_regular_file(path, ec))
+        throw_input_error(path, role, "not a regular file");
+    if (fs::file_size(path, ec) == 0)
+        throw_input_error(path, role, "image file is empty");
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe)
+        throw_input_error(path, role, "image file cannot be opened for reading");
+    probe.close();
+    cv::Mat raw;
+    try {
+        raw = cv::imread(path, cv::IMREAD_UNCHANGED);
+    } catch (const cv::Exception&) {
+        throw_input_error(path, role, "cannot decode image");
+    }
+    if (raw.empty()) {
+        throw_input_error(path, role, "cannot decode image (not a PNG/JPEG/PGM/... file?)");
+    }
+    if (raw.depth() != CV_8U && raw.depth() != CV_16U) {
+        throw_input_error(path, role,
+                          "unsupported pixel type (expected 8- or 16-bit grey or colour)");
+    }
+    const int channels = raw.channels();
+    if (channels != 1 && channels != 3 && channels != 4) {
+        throw_input_error(
+            path, role,
+            "unsupported channel count " + std::to_string(channels) + " (expected 1, 3 or 4)");
+    }
+    cv::Mat grey;
+    if (channels == 3) {
+        cv::cvtColor(raw, grey, cv::COLOR_BGR2GRAY);
+    } else if (channels == 4) {
+        cv::cvtColor(raw, grey, cv::COLOR_BGRA2GRAY);
+    } else {
+        grey = raw;
+    }
+    if (grey.depth() == CV_16U) {
+        cv::Mat eight;
+        grey.convertTo(eight, CV_8U, 1.0 / 257.0);
+        grey = eight;
+    }
+    if (grey.cols <= 0 || grey.rows <= 0)
+        throw_input_error(path, role, "image has no pixels");
+    return grey;
+}
+
+StereoPair load_stereo_pair(const std::string& left_path, const std::string& right_path) {
+    StereoPair pair;
+    pair.left = load_grey_image(left_path, "left");
+    pair.right = load_grey_image(right_path, "right");
+    if (pair.left.size() != pair.right.size()) {
+        throw_input_error(right_path, "right",
+                          "image size " + std::to_string(pair.right.cols) + "x" +
+                              std::to_string(pair.right.rows) + " differs from the left image " +
+                              left_path + " (" + std::to_string(pair.left.cols) + "x" +
+                              std::to_string(pair.left.rows) + ")");
+    }
+    return pair;
+}
+
+void write_text_atomic(const std::string& path, const std::string& text) {
+    write_bytes_atomic(path, text.data(), text.size());
+}
+
+void write_json_atomic(const std::string& path, const nlohmann::json& json) {
+    write_text_atomic(path, json.dump(2) + "\n");
+}
+
+void write_png_atomic(const std::string& path, const cv::Mat& image) {
+    std::vector<uchar> buffer;
+    bool ok = false;
+    try {
+        ok = cv::imencode(".png", image, buffer);
+    } catch (const cv::Exception& e) {
+        throw std::runtime_error(path + ": PNG encoding failed: " + e.what());
+    }
+    if (!ok)
+        throw std::runtime_error(path + ": PNG encoding failed");
+    write_bytes_atomic(path, reinterpret_cast<const char*>(buffer.data()), buffer.size());
+}
+
+std::string read_text_file(const std::string& path) {
+    std::error_code ec;
+    if (!fs::exists(path, ec))
+        throw_input_error(path, "", "file does not exist");
+    if (!fs::is_regular_file(path, ec))
+        throw_input_error(path, "", "not a regular file");
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        throw_input_error(path, "", "cannot be opened for reading");
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+void make_directories(const std::string& path) {
+    std::error_code ec;
+    if (fs::is_directory(path, ec))
+        return;
+    fs::create_directories(path, ec);
+    if (ec || !fs::is_directory(path)) {
+        throw_input_error(path, "", "cannot create output directory: " + ec.message());
+    }
+}
+
+}  // namespace dm642

@@ -1,0 +1,42 @@
+// Image loading with errors a user can act on, and writers that never leave a half-written file
+// that looks complete: everything goes to a temporary file in the target directory first and is
+// renamed into place only once fully written (rename(2) is atomic within one file system).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include <string>
+
+namespace dm642 {
+
+// Loads an image as CV_8UC1. Colour (3 or 4 channels) is converted to grey; 16-bit images are
+// scaled to 8 bits (value / 257). Throws InputError naming the file and the role ("left",
+// "right", ...) when the file is missing, not a regular file, cannot be decoded, is empty, or has
+// a pixel type we do not handle (float, 2 channels, ...).
+cv::Mat load_grey_image(const std::string& path, const std::string& role);
+
+struct StereoPair {
+    cv::Mat left;   // CV_8UC1
+    cv::Mat right;  // CV_8UC1, same size as left
+};
+
+// Both images of a pair, with a size mismatch reported as an InputError naming both files.
+StereoPair load_stereo_pair(const std::string& left_path, const std::string& right_path);
+
+// Atomic writers: "<path>.tmp.<pid>" in the same directory, then rename. On any failure the
+// temporary file is removed and an InputError (unwritable location) or std::runtime_error
+// (encoder failure) is thrown; an existing file at path is left untouched.
+void write_text_atomic(const std::string& path, const std::string& text);
+void write_json_atomic(const std::string& path, const nlohmann::json& json);
+// PNG of any depth OpenCV's encoder accepts (8- or 16-bit, 1/3/4 channels).
+void write_png_atomic(const std::string& path, const cv::Mat& image);
+
+// Reads a whole text file; InputError naming the file when it is missing or unreadable.
+std::string read_text_file(const std::string& path);
+
+// Creates a directory and its parents; InputError when that is impossible (e.g. a file is in
+// the way).
+void make_directories(const std::string& path);
+
+}  // namespace dm642
