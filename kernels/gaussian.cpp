@@ -6,7 +6,6 @@
 #include "kernels/gaussian.h"
 
 #include <cmath>
-#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -34,13 +33,21 @@ GaussianKernel make_gaussian_kernel(int size, double sigma) {
     k.shift = kGaussianShift;
     const int one = 1 << k.shift;
     k.taps.resize(size);
-    for (int i = 0; i < size; ++i)
-        k.taps[i] = static_cast<int32_t>(std::lround(g[i] / sum * one));
-    // The centre tap absorbs the rounding residue: it keeps the kernel symmetric (a symmetric
-    // pair can only move the sum by 2) and it is the largest tap, so the relative change is
-    // the smallest possible. The sum is then exactly one, so flat regions stay flat.
-    const int32_t others = std::accumulate(k.taps.begin(), k.taps.end(), 0) - k.taps[radius];
-    k.taps[radius] = one - others;
+    // Rounded from the tails inward with error diffusion: each tap takes the rounding error of
+    // the one outside it, so every partial sum from a tail stays within half an LSB of the
+    // exact one. The centre tap takes the residue, which keeps the kernel symmetric and its
+    // sum exactly one (flat regions stay flat). This is also OpenCV's quantisation of its
+    // bit-exact 8-bit GaussianBlur kernel, which is what lets the tests compare pixel for pixel.
+    double err = 0;
+    int32_t tails = 0;
+    for (int i = 0; i < radius; ++i) {
+        const double want = g[i] / sum * one + err;
+        const auto tap = static_cast<int32_t>(std::lround(want));
+        err = want - tap;
+        k.taps[i] = k.taps[size - 1 - i] = tap;
+        tails += 2 * tap;
+    }
+    k.taps[radius] = one - tails;
     return k;
 }
 
