@@ -1,28 +1,41 @@
+// Feature selection: one compare per pixel, counted in the same pass.
 #include "kernels/features.h"
 
+#include <algorithm>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace dm642 {
 
-int64_t select_features(const cv::Mat& magnitude, int threshold, cv::Mat& mask) {
+namespace {
+
+void check_magnitude(const cv::Mat& magnitude, const char* who) {
     if (magnitude.empty() || magnitude.type() != CV_16UC1) {
-        throw std::invalid_argument("select_features: magnitude must be a non-empty CV_16UC1");
+        throw std::invalid_argument(std::string(who) + ": magnitude must be a non-empty CV_16UC1");
     }
+}
+
+}  // namespace
+
+int64_t select_features(const cv::Mat& magnitude, int threshold, cv::Mat& mask) {
+    check_magnitude(magnitude, "select_features");
     const int w = magnitude.cols;
     const int h = magnitude.rows;
+    if (threshold > 65535) {
+        mask = cv::Mat::zeros(h, w, CV_8UC1);
+        return 0;
+    }
     cv::Mat out(h, w, CV_8UC1);
     int64_t count = 0;
-    // Below 0 every pixel passes, above 65535 none does: clamp so the compare stays 16-bit.
-    const uint16_t t = static_cast<uint16_t>(threshold < 0       ? 0
-                                             : threshold > 65535 ? 65535
-                                                                 : threshold);
-    const bool none = threshold > 65535;
+    // Every 16-bit value passes a threshold <= 0, so clamping keeps the compare in 16 bits.
+    const uint16_t t = static_cast<uint16_t>(std::max(threshold, 0));
     for (int y = 0; y < h; ++y) {
         const uint16_t* m = magnitude.ptr<uint16_t>(y);
         uint8_t* o = out.ptr<uint8_t>(y);
         int row_count = 0;
         for (int x = 0; x < w; ++x) {
-            const uint8_t on = static_cast<uint8_t>(!none && m[x] >= t);
+            const uint8_t on = static_cast<uint8_t>(m[x] >= t);
             o[x] = static_cast<uint8_t>(-on);
             row_count += on;
         }
@@ -32,12 +45,33 @@ int64_t select_features(const cv::Mat& magnitude, int threshold, cv::Mat& mask) 
     return count;
 }
 
-int default_edge_threshold(const cv::Mat& magnitude) {
-    if (magnitude.empty() || magnitude.type() != CV_16UC1) {
-        throw std::invalid_argument(
-            "default_edge_threshold: magnitude must be a non-empty CV_16UC1");
+int median_edge_magnitude(const cv::Mat& magnitude) {
+    check_magnitude(magnitude, "median_edge_magnitude");
+    // A histogram instead of a sort: the 8-direction magnitude of 8-bit images is at most
+    // 4 * 255 = 1020, larger values (other sources) share the last bin and only matter if
+    // they are the median, which then reads as that bin.
+    constexpr int kBins = 1024;
+    std::vector<int64_t> hist(kBins, 0);
+    for (int y = 0; y < magnitude.rows; ++y) {
+        const uint16_t* m = magnitude.ptr<uint16_t>(y);
+        for (int x = 0; x < magnitude.cols; ++x)
+            ++hist[m[x] < kBins ? m[x] : kBins - 1];
     }
-    return kDefaultEdgeThreshold;
+    const int64_t n = static_cast<int64_t>(magnitude.rows) * magnitude.cols;
+    const int64_t need = (n + 1) / 2;
+    int64_t at_or_above = 0;
+    for (int t = kBins - 1; t > 0; --t) {
+        at_or_above += hist[t];
+        if (at_or_above >= need)
+            return t;
+    }
+    return 0;
+}
+
+int default_edge_threshold(const cv::Mat& magnitude) {
+    check_magnitude(magnitude, "default_edge_threshold");
+    const int median = median_edge_magnitude(magnitude);
+    return std::clamp(median, kEdgeThresholdFloor, kEdgeThresholdTexture);
 }
 
 }  // namespace dm642

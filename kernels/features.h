@@ -12,8 +12,19 @@ namespace dm642 {
 int64_t select_features(const cv::Mat& magnitude, int threshold, cv::Mat& mask);
 
 // The threshold the pipeline uses when its edge_threshold is 0 (rule and rationale in
-// docs/kernels.md). magnitude: CV_16UC1 from sobel_8dir. Returns a value >= 1.
-constexpr int kDefaultEdgeThreshold = 16;
+// docs/kernels.md): the median magnitude clamped to [kEdgeThresholdFloor,
+// kEdgeThresholdTexture]. The cap is the texture level that is enough for SAD to find the
+// match (1.5 grey levels per pixel); the median lowers it on low-contrast images so at least
+// half the pixels stay features; the floor keeps 8-bit quantisation noise out.
+// A ramp of s grey levels per pixel gives an 8-direction response of 8 * s.
+constexpr int kEdgeThresholdTexture = 12;
+constexpr int kEdgeThresholdFloor = 4;
+
+// magnitude: non-empty CV_16UC1 from sobel_8dir (throws std::invalid_argument otherwise).
+// Returns a value in [kEdgeThresholdFloor, kEdgeThresholdTexture].
 int default_edge_threshold(const cv::Mat& magnitude);
+
+// The largest t with at least ceil(N / 2) of the N pixels at magnitude >= t.
+int median_edge_magnitude(const cv::Mat& magnitude);
 
 }  // namespace dm642
