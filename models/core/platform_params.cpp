@@ -58,10 +58,27 @@ ParamSchema build_schema() {
               "dm642-facts.md 3 (S16 TRC field 5; field+1 convention is an assumption)"));
     s.add(num("sdram.refresh_us", T::kDouble, "15.6", "us", 0.5, 1000,
               "auto-refresh interval (SDTIM.PERIOD / ECLK)", "dm642-facts.md 3 (S16, derived)"));
+    s.add(choice("sdram.refresh_enabled", T::kBool, "true", "", {},
+                 "auto-refresh on (SDCTL.RFEN)", "dm642-facts.md 3 (S6 RFEN, S16 RFEN=1)"));
+    s.add(num("emif.burst_bytes", T::kInt, "128", "bytes", 8, 4096,
+              "largest SDRAM burst served as one unit (b_transport accesses are split)",
+              "assumption: EDMA TC burst size not found; 128 = one L2 line"));
+    s.add(choice("emif.arbitration", T::kChoice, "priority", "", {"priority", "fifo"},
+                 "order of pending bursts when the bus frees up",
+                 "assumption: priority queues per dm642-facts.md 4 (S6 OPT.PRI)"));
     // --- Caches
     s.add(choice("l2.cache_kb", T::kInt, "64", "KiB", {"0", "32", "64", "128", "256"},
                  "L2 cache part of the 256 KiB L2 (rest is SRAM)",
                  "dm642-facts.md 2 (S6 CACHE_L2Mode); default 64 is an assumption"));
+    s.add(num("l1d.miss_cycles", T::kInt, "6", "CPU cycles", 0, 1000,
+              "stall of an L1D miss served by L2 (SRAM or L2 cache hit)",
+              "assumption: not found (dm642-facts.md 2)"));
+    s.add(num("l2.miss_overhead_cycles", T::kInt, "8", "CPU cycles", 0, 10000,
+              "L2 controller overhead of an L2 miss on top of the EMIF line-fill time",
+              "assumption: not found (dm642-facts.md 2)"));
+    s.add(choice("l2.sdram_cacheable", T::kBool, "true", "", {},
+                 "MAR128.. bits for CE0 SDRAM (L2 caches SDRAM)",
+                 "dm642-facts.md 2 (S6 MAR128); default on is an assumption"));
     // --- Video ports
     s.add(num("vp.fifo_bytes", T::kInt, "5120", "bytes", 256, 1 << 20,
               "capture FIFO per port (Y/Cb/Cr split 2:1:1)", "dm642-facts.md 5 (S12 p.47-48)"));
@@ -77,6 +94,18 @@ ParamSchema build_schema() {
                  "dm642-facts.md 4 (S6 OPT.PRI; S14 example uses MEDIUM)"));
     s.add(choice("edma.enabled", T::kBool, "true", "", {}, "EDMA transfer controller enabled",
                  "testbench switch"));
+    s.add(num("edma.clock_divider", T::kInt, "2", "", 1, 16,
+              "EDMA/transfer-controller clock = cpu.clock_mhz / divider",
+              "assumption: not found (dm642-facts.md 4); CPU/2 like the C64x L2"));
+    s.add(num("edma.burst_bytes", T::kInt, "64", "bytes", 4, 65536,
+              "largest TLM transaction the transfer controller issues per burst",
+              "assumption: TC bus width / burst size not found (dm642-facts.md 4)"));
+    s.add(num("edma.tr_latency_cycles", T::kInt, "4", "EDMA cycles", 0, 100000,
+              "transfer-controller set-up from picking a request to its first read",
+              "assumption: not found"));
+    s.add(num("edma.burst_overhead_cycles", T::kInt, "0", "EDMA cycles", 0, 100000,
+              "idle cycles the transfer controller adds after every burst",
+              "assumption: not found; 0 = next burst address generation fully pipelined"));
     // --- Algorithm (paper 4.1)
     s.add(num("algo.window", T::kInt, "15", "pixels", 3, 63, "SAD window side (odd)",
               "paper 4.1"));
@@ -84,6 +113,30 @@ ParamSchema build_schema() {
               "paper 4.1"));
     s.add(num("algo.max_disparity", T::kInt, "48", "pixels", 0, 1024, "largest disparity searched",
               "paper 4.1"));
+    // --- DSP/BIOS kernel overheads (SPRAA16D defers its numbers to a results file that was
+    // not retrieved: every count is an assumption, reasoning in docs/models/dspbios.md)
+    s.add(num("dspbios.hwi_entry_cycles", T::kInt, "60", "CPU cycles", 0, 100000,
+              "interrupt latency + HWI dispatcher prologue",
+              "assumption: pipeline refill + ~20 register saves on 2 .D units"));
+    s.add(num("dspbios.hwi_exit_cycles", T::kInt, "50", "CPU cycles", 0, 100000,
+              "HWI dispatcher epilogue + B IRP", "assumption: register restores + branch"));
+    s.add(num("dspbios.swi_post_cycles", T::kInt, "40", "CPU cycles", 0, 100000,
+              "SWI_post call", "assumption: queue insert with interrupts off"));
+    s.add(num("dspbios.swi_run_cycles", T::kInt, "90", "CPU cycles", 0, 100000,
+              "SWI scheduler dispatch + return per SWI run",
+              "assumption: partial register save on the system stack"));
+    s.add(num("dspbios.tsk_switch_cycles", T::kInt, "220", "CPU cycles", 0, 100000,
+              "TSK context switch (full context save/restore)",
+              "assumption: 64 GPRs + control registers on 2 .D units + ready-queue update"));
+    s.add(num("dspbios.sem_cycles", T::kInt, "50", "CPU cycles", 0, 100000,
+              "SEM_pend or SEM_post call (MBX = two of them)",
+              "assumption: count update + queue check with interrupts off"));
+    s.add(num("dspbios.clk_hwi_cycles", T::kInt, "120", "CPU cycles", 0, 100000,
+              "CLK tick work in the timer HWI (ltime, PRD/timeout list)",
+              "assumption: short list walk"));
+    s.add(num("dspbios.clk_prd_us", T::kInt, "1000", "us", 1, 1000000,
+              "CLK tick period (timer 0 interrupt)",
+              "dm642-facts.md 6 (S18: default 1 ms per interrupt)"));
     // --- Checks and run control
     s.add(num("budget.frame_ms", T::kDouble, "39", "ms", 0.001, 1e6,
               "ranging time budget per frame", "paper 4.2 Table 3 (about 39 ms)"));

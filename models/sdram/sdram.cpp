@@ -1,0 +1,183 @@
+#include "models/sdram/sdram.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "models/core/params.h"
+
+namespace dm642 {
+
+SdramGeometry sdram_geometry_from(const Config& config) {
+    SdramGeometry g;
+    g.banks = static_cast<uint32_t>(config.get_int("sdram.banks"));
+    g.row_bits = static_cast<uint32_t>(config.get_int("sdram.row_bits"));
+    g.col_bits = static_cast<uint32_t>(config.get_int("sdram.col_bits"));
+    g.bus_bytes = static_cast<uint32_t>(config.get_int("emif.width_bits") / 8);
+    g.size_bytes = static_cast<uint64_t>(config.get_int("sdram.size_mb")) << 20;
+    return g;
+}
+
+SdramTiming sdram_timing_from(const Config& config) {
+    SdramTiming t;
+    t.cas_latency = static_cast<uint32_t>(config.get_int("sdram.cas_latency"));
+    t.trcd = static_cast<uint32_t>(config.get_int("sdram.trcd"));
+    t.trp = static_cast<uint32_t>(config.get_int("sdram.trp"));
+    t.trc = static_cast<uint32_t>(config.get_int("sdram.trc"));
+    t.refresh_enabled = config.get_bool("sdram.refresh_enabled");
+    const double cycles =
+        config.get_double("sdram.refresh_us") * config.get_double("emif.clock_mhz");
+    t.refresh_period_cycles = static_cast<uint64_t>(std::llround(std::max(1.0, cycles)));
+    return t;
+}
+
+Sdram::Sdram(SdramGeometry geometry, SdramTiming timing)
+    : geometry_(geometry), timing_(timing), next_refresh_cycle_(timing.refresh_period_cycles) {
+    if (geometry_.banks == 0 || geometry_.bus_bytes == 0 || geometry_.bus_bytes > 8 ||
+        geometry_.size_bytes == 0) {
+        throw std::invalid_argument("sdram: impossible geometry");
+    }
+    if (timing_.refresh_period_cycles == 0) {
+        throw std::invalid_argument("sdram: refresh period must be positive");
+    }
+    open_row_.assign(geometry_.banks, 0);
+}
+
+void Sdram::set_timing(const SdramTiming& timing) {
+    if (timing.refresh_period_cycles == 0) {
+        throw std::invalid_argument("sdram: refresh period must be positive");
+    }
+    // A new period applies from the next refresh on, as the hardware reloads its counter.
+    if (timing.refresh_period_cycles != timing_.refresh_period_cycles) {
+        next_refresh_cycle_ = busy_until_ + timing.refresh_period_cycles;
+    }
+    timing_ = timing;
+}
+
+void Sdram::set_geometry(uint32_t banks, uint32_t row_bits, uint32_t col_bits) {
+    if (banks == 0)
+        throw std::invalid_argument("sdram: impossible geometry");
+    geometry_.banks = banks;
+    geometry_.row_bits = row_bits;
+    geometry_.col_bits = col_bits;
+    open_row_.assign(banks, 0);
+}
+
+SdramAddress Sdram::decode(uint64_t offset) const {
+    const uint64_t word = offset / geometry_.bus_bytes;
+    SdramAddress a;
+    a.col = static_cast<uint32_t>(word & ((uint64_t{1} << geometry_.col_bits) - 1));
+    const uint64_t above = word >> geometry_.col_bits;
+    a.bank = static_cast<uint32_t>(above % geometry_.banks);
+    a.row = static_cast<uint32_t>((above / geometry_.banks) &
+                                  ((uint64_t{1} << geometry_.row_bits) - 1));
+    return a;
+}
+
+void Sdram::close_all_rows() {
+    std::fill(open_row_.begin(), open_row_.end(), 0u);
+}
+
+void Sdram::refresh_until(uint64_t& start_cycle) {
+    if (!timing_.refresh_enabled) {
+        // Keep the phase so re-enabling does not fire a burst of back-logged refreshes.
+        if (next_refresh_cycle_ <= start_cycle) {
+            const uint64_t p = timing_.refresh_period_cycles;
+            next_refresh_cycle_ += ((start_cycle - next_refresh_cycle_) / p + 1) * p;
+        }
+        return;
+    }
+    const uint64_t p = timing_.refresh_period_cycles;
+    // Refreshes that fell due while the bus was idle ran at their slot; skip all but the last
+    // in bulk so a long idle gap costs no loop iterations.
+    if (next_refresh_cycle_ >= busy_until_ && next_refresh_cycle_ + p <= start_cycle) {
+        const uint64_t skipped = (start_cycle - next_refresh_cycle_) / p;
+        stats_.refreshes += skipped;
+        stats_.refresh_cycles += skipped * timing_.trc;
+        next_refresh_cycle_ += skipped * p;
+        busy_until_ = std::max(busy_until_, next_refresh_cycle_ - p + timing_.trc);
+        close_all_rows();
+    }
+    while (next_refresh_cycle_ <= start_cycle) {
+        // A refresh that falls due during a burst waits for the burst to finish.
+        const uint64_t begin = std::max(next_refresh_cycle_, busy_until_);
+        busy_until_ = begin + timing_.trc;
+        start_cycle = std::max(start_cycle, busy_until_);
+        close_all_rows();
+        ++stats_.refreshes;
+        stats_.refresh_cycles += timing_.trc;
+        next_refresh_cycle_ += p;
+    }
+}
+
+uint64_t Sdram::burst_cycles(uint64_t offset, uint64_t bytes, bool is_read) const {
+    if (bytes == 0)
+        return 0;
+    std::vector<uint32_t> rows = open_row_;
+    uint64_t cycles = 0;
+    const uint64_t row_bytes = geometry_.row_bytes();
+    uint64_t pos = offset;
+    const uint64_t end = offset + bytes;
+    while (pos < end) {
+        const uint64_t seg_end = std::min(end, (pos / row_bytes + 1) * row_bytes);
+        const SdramAddress a = decode(pos);
+        if (rows[a.bank] != a.row + 1) {
+            cycles += (rows[a.bank] == 0 ? 0 : timing_.trp) + timing_.trcd;
+            rows[a.bank] = a.row + 1;
+        }
+        if (is_read)
+            cycles += timing_.cas_latency;
+        cycles += (seg_end - 1) / geometry_.bus_bytes - pos / geometry_.bus_bytes + 1;
+        pos = seg_end;
+    }
+    return cycles;
+}
+
+SdramBurst Sdram::access(uint64_t earliest_cycle, uint64_t offset, uint64_t bytes, bool is_read) {
+    if (bytes == 0 || offset >= geometry_.size_bytes || bytes > geometry_.size_bytes - offset) {
+        throw std::out_of_range("sdram: burst outside the device");
+    }
+    SdramBurst b;
+    uint64_t start = std::max(earliest_cycle, busy_until_);
+    const uint64_t refreshes_before = stats_.refreshes;
+    refresh_until(start);
+    b.refreshes = static_cast<uint32_t>(stats_.refreshes - refreshes_before);
+    b.start_cycle = start;
+
+    uint64_t cycles = 0;
+    const uint64_t row_bytes = geometry_.row_bytes();
+    uint64_t pos = offset;
+    const uint64_t end = offset + bytes;
+    while (pos < end) {
+        const uint64_t seg_end = std::min(end, (pos / row_bytes + 1) * row_bytes);
+        const SdramAddress a = decode(pos);
+        if (open_row_[a.bank] == a.row + 1) {
+            ++b.row_hits;
+        } else if (open_row_[a.bank] == 0) {
+            ++b.row_idle;
+            cycles += timing_.trcd;
+        } else {
+            ++b.row_conflicts;
+            cycles += timing_.trp + timing_.trcd;
+        }
+        open_row_[a.bank] = a.row + 1;
+        if (is_read)
+            cycles += timing_.cas_latency;
+        const uint64_t beats = (seg_end - 1) / geometry_.bus_bytes - pos / geometry_.bus_bytes + 1;
+        b.data_cycles += beats;
+        cycles += beats;
+        pos = seg_end;
+    }
+    b.end_cycle = start + cycles;
+    busy_until_ = b.end_cycle;
+
+    ++stats_.bursts;
+    stats_.row_hits += b.row_hits;
+    stats_.row_idle += b.row_idle;
+    stats_.row_conflicts += b.row_conflicts;
+    stats_.data_cycles += b.data_cycles;
+    stats_.busy_cycles += cycles;
+    return b;
+}
+
+}  // namespace dm642

@@ -1,0 +1,111 @@
+// SDRAM device timing state behind EMIF A CE0: banks with their open rows, CAS latency, tRCD,
+// tRP, tRC and auto-refresh. Plain C++ (no SystemC): the EMIF asks it for the cycle at which
+// a burst can start and ends, so a burst's timing is computed, never stepped beat by beat.
+// All times are ECLK cycles counted from t = 0 (ClockDomain converts them to sc_time).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace dm642 {
+
+class Config;
+
+struct SdramGeometry {
+    uint32_t banks = 4;      // SDCTL.SDBSZ
+    uint32_t row_bits = 12;  // SDCTL.SDRSZ
+    uint32_t col_bits = 8;   // SDCTL.SDCSZ
+    uint32_t bus_bytes = 8;  // EMIF data width / 8 (one column = one bus word)
+    uint64_t size_bytes = 32ull << 20;
+
+    // One row of one bank: 2^col_bits bus words (2 KiB for 8 column bits on 64 bits).
+    uint64_t row_bytes() const { return (uint64_t{1} << col_bits) * bus_bytes; }
+};
+
+struct SdramTiming {
+    uint32_t cas_latency = 3;  // READ to first data
+    uint32_t trcd = 2;         // ACTV to READ/WRITE
+    uint32_t trp = 2;          // PRE to ACTV
+    uint32_t trc = 6;          // REFR to ACTV: the refresh steals this many cycles
+    bool refresh_enabled = true;
+    uint64_t refresh_period_cycles = 2075;  // SDTIM.PERIOD
+};
+
+// Reads sdram.* (and emif.width_bits, emif.clock_mhz for the refresh period).
+SdramGeometry sdram_geometry_from(const Config& config);
+SdramTiming sdram_timing_from(const Config& config);
+
+struct SdramAddress {
+    uint32_t bank = 0;
+    uint32_t row = 0;
+    uint32_t col = 0;
+};
+
+// What one burst cost. A burst may span a row boundary; it then has one activation per row.
+struct SdramBurst {
+    uint64_t start_cycle = 0;    // first command cycle (after any refresh it was pushed behind)
+    uint64_t end_cycle = 0;      // cycle after the last data beat; the bus is free from here
+    uint32_t row_hits = 0;       // row segments that found their row open
+    uint32_t row_idle = 0;       // segments that activated a row in a precharged bank (tRCD)
+    uint32_t row_conflicts = 0;  // segments that closed another row first (tRP + tRCD)
+    uint32_t refreshes = 0;      // refreshes performed just before this burst
+    uint64_t data_cycles = 0;    // bus beats
+};
+
+struct SdramStats {
+    uint64_t bursts = 0;
+    uint64_t row_hits = 0;
+    uint64_t row_idle = 0;
+    uint64_t row_conflicts = 0;
+    uint64_t refreshes = 0;
+    uint64_t refresh_cycles = 0;  // cycles the bus was held by refresh
+    uint64_t data_cycles = 0;
+    uint64_t busy_cycles = 0;  // activation + CAS + data cycles of all bursts
+};
+
+class Sdram {
+public:
+    // Throws std::invalid_argument on an impossible geometry (0 banks, width not 1..8 bytes).
+    Sdram(SdramGeometry geometry, SdramTiming timing);
+
+    const SdramGeometry& geometry() const { return geometry_; }
+    const SdramTiming& timing() const { return timing_; }
+    const SdramStats& stats() const { return stats_; }
+
+    // Register writes (SDCTL, SDTIM, SDEXT) change the timing at run time; the refresh
+    // schedule keeps its phase.
+    void set_timing(const SdramTiming& timing);
+    // SDCTL geometry fields; the size stays. Closes every row (the address map changed).
+    void set_geometry(uint32_t banks, uint32_t row_bits, uint32_t col_bits);
+    uint64_t next_refresh_cycle() const { return next_refresh_cycle_; }
+
+    // Column in the low bits, then bank, then row (assumption, docs/models/sdram.md).
+    SdramAddress decode(uint64_t offset) const;
+
+    // Cycle from which the data bus is free.
+    uint64_t busy_until() const { return busy_until_; }
+
+    // Serves one burst of `bytes` at `offset`, starting no earlier than `earliest_cycle` and
+    // not before the bus is free; performs the refreshes that fall due before it. Updates the
+    // open rows and the bus timeline. bytes must be > 0 and offset + bytes <= size.
+    SdramBurst access(uint64_t earliest_cycle, uint64_t offset, uint64_t bytes, bool is_read);
+
+    // What access() would cost from `start_cycle` with the current bank state, ignoring
+    // refresh and the timeline (for the cost model and tests); no state change.
+    uint64_t burst_cycles(uint64_t offset, uint64_t bytes, bool is_read) const;
+
+    void close_all_rows();
+
+private:
+    void refresh_until(uint64_t& start_cycle);
+
+    SdramGeometry geometry_;
+    SdramTiming timing_;
+    // open_row_[bank] = row + 1, 0 = precharged.
+    std::vector<uint32_t> open_row_;
+    uint64_t busy_until_ = 0;
+    uint64_t next_refresh_cycle_;
+    SdramStats stats_;
+};
+
+}  // namespace dm642
