@@ -1,0 +1,687 @@
+#include "models/edma/edma.h"
+
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+#include "models/core/params.h"
+
+namespace dm642 {
+
+using sc_core::sc_time;
+using sc_core::sc_time_stamp;
+
+EdmaConfig EdmaConfig::from_config(const Config& config) {
+    EdmaConfig c;
+    const double cpu_mhz = config.get_double("cpu.clock_mhz");
+    const int64_t divider = config.get_int("edma.clock_divider");
+    c.clock_hz = mhz_to_hz(cpu_mhz / static_cast<double>(divider));
+    c.burst_bytes = static_cast<uint32_t>(config.get_int("edma.burst_bytes"));
+    c.tr_latency_cycles = static_cast<uint32_t>(config.get_int("edma.tr_latency_cycles"));
+    c.burst_overhead_cycles = static_cast<uint32_t>(config.get_int("edma.burst_overhead_cycles"));
+    c.enabled = config.get_bool("edma.enabled");
+    return c;
+}
+
+// ---------------------------------------------------------------------------------------
+// QDMA window
+
+EdmaQdma::EdmaQdma(sc_core::sc_module_name name, const ClockDomain& clock,
+                   std::function<void()> on_submit)
+    : Peripheral(name, edma_reg::kQdmaWindowBytes, clock),
+      qopt_("QOPT", edma_reg::kQopt, 0),
+      qsrc_("QSRC", edma_reg::kQsrc, 0),
+      qcnt_("QCNT", edma_reg::kQcnt, 0),
+      qdst_("QDST", edma_reg::kQdst, 0),
+      qidx_("QIDX", edma_reg::kQidx, 0),
+      qsopt_("QSOPT", edma_reg::kQsopt, 0),
+      qssrc_("QSSRC", edma_reg::kQssrc, 0),
+      qscnt_("QSCNT", edma_reg::kQscnt, 0),
+      qsdst_("QSDST", edma_reg::kQsdst, 0),
+      qsidx_("QSIDX", edma_reg::kQsidx, 0),
+      on_submit_(std::move(on_submit)) {
+    Register* real[] = {&qopt_, &qsrc_, &qcnt_, &qdst_, &qidx_};
+    Register* pseudo[] = {&qsopt_, &qssrc_, &qscnt_, &qsdst_, &qsidx_};
+    for (int i = 0; i < 5; ++i) {
+        add_register(*real[i]);
+        add_register(*pseudo[i]);
+        Register* target = real[i];
+        // The pseudo-register is an alias of the real one whose write also submits the
+        // request (csl_edmahal.h: QSOPT..QSIDX at 0x02000020+).
+        pseudo[i]->on_write([this, target](uint32_t value, uint32_t) {
+            target->set(value);
+            if (on_submit_)
+                on_submit_();
+            return value;
+        });
+        real[i]->on_write([pseudo = pseudo[i]](uint32_t value, uint32_t) {
+            pseudo->set(value);
+            return value;
+        });
+    }
+}
+
+EdmaParam EdmaQdma::request() const {
+    EdmaParam p;
+    p.opt = qopt_.value();
+    p.src = qsrc_.value();
+    p.cnt = qcnt_.value();
+    p.dst = qdst_.value();
+    p.idx = qidx_.value();
+    return p;
+}
+
+// ---------------------------------------------------------------------------------------
+// Construction and registers
+
+namespace {
+
+bool streams_contiguously(int64_t step, uint32_t esize) {
+    return step == 0 || step == static_cast<int64_t>(esize) || step == -static_cast<int64_t>(esize);
+}
+
+}  // namespace
+
+Edma::Edma(sc_core::sc_module_name name, const ClockDomain& clock, const EdmaConfig& config)
+    : Peripheral(name, edma_reg::kWindowBytes, clock),
+      out("out"),
+      qdma("qdma", clock, [this] { submit_qdma(); }),
+      config_(config),
+      enabled_(config.enabled),
+      cipr_regs_{Register("CIPRL", edma_reg::kCiprl, 0), Register("CIPRH", edma_reg::kCiprh, 0)},
+      cier_regs_{Register("CIERL", edma_reg::kCierl, 0), Register("CIERH", edma_reg::kCierh, 0)},
+      ccer_regs_{Register("CCERL", edma_reg::kCcerl, 0), Register("CCERH", edma_reg::kCcerh, 0)},
+      er_regs_{Register("ERL", edma_reg::kErl, 0, Access::kReadOnly),
+               Register("ERH", edma_reg::kErh, 0, Access::kReadOnly)},
+      eer_regs_{Register("EERL", edma_reg::kEerl, 0), Register("EERH", edma_reg::kEerh, 0)},
+      ecr_regs_{Register("ECRL", edma_reg::kEcrl, 0), Register("ECRH", edma_reg::kEcrh, 0)},
+      esr_regs_{Register("ESRL", edma_reg::kEsrl, 0), Register("ESRH", edma_reg::kEsrh, 0)},
+      epr_regs_{Register("EPRL", edma_reg::kEprl, 0), Register("EPRH", edma_reg::kEprh, 0)},
+      pqsr_("PQSR", edma_reg::kPqsr, 0xF, Access::kReadOnly) {
+    if (config_.burst_bytes == 0)
+        throw std::invalid_argument("edma: burst_bytes must be > 0");
+    // PQAR reset values 2, 6, 2, 6 (csl_edmahal.h EDMA_PQARn_PQA_DEFAULT).
+    static constexpr uint32_t kPqarReset[kEdmaQueues] = {2, 6, 2, 6};
+    pqar_.reserve(kEdmaQueues);
+    for (unsigned q = 0; q < kEdmaQueues; ++q) {
+        pqar_.emplace_back("PQAR" + std::to_string(q), edma_reg::kPqar0 + 4 * q, kPqarReset[q],
+                           Access::kReadWrite, 0x7u);
+        add_register(pqar_.back());
+    }
+    for (auto& reg : pqar_) {
+        // More room in a queue may unblock pending channels.
+        reg.on_write([this, &reg](uint32_t v, uint32_t) {
+            reg.set(v);
+            retry_pending();
+            mirror();
+            return v;
+        });
+    }
+    add_register(pqsr_);
+
+    for (RegPair* pair : {&er_regs_, &eer_regs_, &cier_regs_, &ccer_regs_, &epr_regs_, &cipr_regs_,
+                          &ecr_regs_, &esr_regs_}) {
+        add_register(pair->lo);
+        add_register(pair->hi);
+    }
+
+    // Write behaviour of each half; `shift` selects the half of the 64-bit state.
+    auto hook = [this](RegPair& pair, auto&& apply) {
+        for (int half = 0; half < 2; ++half) {
+            Register& r = half == 0 ? pair.lo : pair.hi;
+            const unsigned shift = half == 0 ? 0 : 32;
+            r.on_write([this, &r, shift, apply](uint32_t v, uint32_t) {
+                apply(static_cast<uint64_t>(v) << shift, 0xFFFFFFFFull << shift);
+                mirror();
+                return r.value();  // the state as mirror() wrote it back
+            });
+        }
+    };
+    hook(eer_regs_, [this](uint64_t v, uint64_t m) { write_eer((eer_ & ~m) | v); });
+    hook(cier_regs_, [this](uint64_t v, uint64_t m) { write_cier((cier_ & ~m) | v); });
+    hook(ccer_regs_, [this](uint64_t v, uint64_t m) { write_ccer((ccer_ & ~m) | v); });
+    hook(epr_regs_, [this](uint64_t v, uint64_t m) { epr_ = (epr_ & ~m) | v; });
+    hook(cipr_regs_, [this](uint64_t v, uint64_t) { clear_cipr(v); });  // write 1 to clear
+    hook(ecr_regs_, [this](uint64_t v, uint64_t) { write_ecr(v); });
+    hook(esr_regs_, [this](uint64_t v, uint64_t) { write_esr(v); });
+
+    read_buf_.resize(config_.burst_bytes);
+    write_buf_.resize(config_.burst_bytes);
+    read_ext_ = new MasterIdExtension;
+    write_ext_ = new MasterIdExtension;
+    read_tx_.set_extension(read_ext_);  // the payloads own (and free) their extensions
+    write_tx_.set_extension(write_ext_);
+
+    SC_THREAD(tc_thread);
+    mirror();
+}
+
+// Registers are the bus view of the 64-bit state; the model keeps the state in integers and
+// copies it out after every change so debug reads (which bypass hooks) see the truth.
+void Edma::mirror() {
+    auto put = [](RegPair& p, uint64_t v) {
+        p.lo.set(static_cast<uint32_t>(v));
+        p.hi.set(static_cast<uint32_t>(v >> 32));
+    };
+    put(er_regs_, er_);
+    put(eer_regs_, eer_);
+    put(cipr_regs_, cipr_);
+    put(cier_regs_, cier_);
+    put(ccer_regs_, ccer_);
+    put(epr_regs_, epr_);
+    put(ecr_regs_, 0);  // ECR and ESR read back as 0: they act on ER
+    put(esr_regs_, 0);
+    uint32_t pqsr = 0;
+    for (unsigned q = 0; q < kEdmaQueues; ++q) {
+        if (queues_[q].empty())
+            pqsr |= 1u << q;
+    }
+    pqsr_.set(pqsr);
+}
+
+// ---------------------------------------------------------------------------------------
+// PaRAM
+
+bool Edma::window_access(tlm::tlm_generic_payload& tx, uint64_t offset, bool) {
+    if (offset >= kEdmaParamBytes)
+        return false;
+    const unsigned length = tx.get_data_length();
+    if (tx.get_command() != tlm::TLM_READ_COMMAND && tx.get_command() != tlm::TLM_WRITE_COMMAND) {
+        tx.set_response_status(tlm::TLM_COMMAND_ERROR_RESPONSE);
+        return true;
+    }
+    if (tx.get_byte_enable_ptr() != nullptr) {
+        tx.set_response_status(tlm::TLM_BYTE_ENABLE_ERROR_RESPONSE);
+        return true;
+    }
+    // PaRAM is word-organised: whole aligned words only (several words at once for loaders).
+    if ((offset & 3u) != 0) {
+        tx.set_response_status(tlm::TLM_ADDRESS_ERROR_RESPONSE);
+        return true;
+    }
+    if (length == 0 || (length & 3u) != 0 || tx.get_streaming_width() != length) {
+        tx.set_response_status(tlm::TLM_BURST_ERROR_RESPONSE);
+        return true;
+    }
+    if (offset + length > kEdmaParamBytes) {
+        tx.set_response_status(tlm::TLM_ADDRESS_ERROR_RESPONSE);
+        return true;
+    }
+    auto* words = reinterpret_cast<uint8_t*>(param_.data()) + offset;
+    if (tx.is_read()) {
+        std::memcpy(tx.get_data_ptr(), words, length);
+    } else {
+        std::memcpy(words, tx.get_data_ptr(), length);
+    }
+    tx.set_response_status(tlm::TLM_OK_RESPONSE);
+    return true;
+}
+
+EdmaParam Edma::param(unsigned entry) const {
+    if (entry >= kEdmaEntries)
+        throw std::out_of_range("edma: PaRAM entry out of range");
+    const uint32_t w = entry * kEdmaEntryBytes / 4;
+    EdmaParam p;
+    p.opt = param_[w];
+    p.src = param_[w + 1];
+    p.cnt = param_[w + 2];
+    p.dst = param_[w + 3];
+    p.idx = param_[w + 4];
+    p.rld = param_[w + 5];
+    return p;
+}
+
+void Edma::set_param(unsigned entry, const EdmaParam& p) {
+    if (entry >= kEdmaEntries)
+        throw std::out_of_range("edma: PaRAM entry out of range");
+    const uint32_t w = entry * kEdmaEntryBytes / 4;
+    param_[w] = p.opt;
+    param_[w + 1] = p.src;
+    param_[w + 2] = p.cnt;
+    param_[w + 3] = p.dst;
+    param_[w + 4] = p.idx;
+    param_[w + 5] = p.rld;
+}
+
+// ---------------------------------------------------------------------------------------
+// Channel controller
+
+void Edma::write_eer(uint64_t value) {
+    eer_ = value;
+    retry_pending();  // events latched while disabled are serviced once enabled
+    mirror();
+}
+
+void Edma::write_cier(uint64_t value) {
+    const uint64_t newly = value & ~cier_;
+    cier_ = value;
+    if ((newly & cipr_) != 0)
+        irq.pulse();
+    mirror();
+}
+
+void Edma::write_ccer(uint64_t value) {
+    ccer_ = value;
+    mirror();
+}
+
+void Edma::write_esr(uint64_t set_bits) {
+    for (unsigned ch = 0; ch < kEdmaChannels; ++ch) {
+        if ((set_bits >> ch) & 1u)
+            latch_event(ch, true, false);
+    }
+    mirror();
+}
+
+void Edma::write_ecr(uint64_t clear_bits) {
+    er_ &= ~clear_bits;
+    forced_ &= ~clear_bits;
+    mirror();
+}
+
+void Edma::clear_cipr(uint64_t clear_bits) {
+    cipr_ &= ~clear_bits;
+    mirror();
+}
+
+void Edma::set_enabled(bool enabled) {
+    enabled_ = enabled;
+    if (enabled_) {
+        retry_pending();
+        work_event_.notify(sc_core::SC_ZERO_TIME);
+    }
+    mirror();
+}
+
+void Edma::on_event(unsigned event_id) {
+    if (event_id >= kEdmaChannels) {
+        ++unknown_events_;
+        return;
+    }
+    latch_event(event_id, false, false);
+    mirror();
+}
+
+void Edma::latch_event(unsigned channel, bool forced, bool chained) {
+    EdmaChannelStats& s = channel_stats_[channel];
+    ++s.events;
+    if (chained)
+        ++s.chained_events;
+    const uint64_t bit = 1ull << channel;
+    if (er_ & bit) {
+        // ER is one bit per channel: an event on a still-pending channel is lost.
+        ++s.missed_events;
+    } else {
+        er_ |= bit;
+        event_time_[channel] = sc_time_stamp();
+    }
+    if (forced)
+        forced_ |= bit;
+    try_submit(channel);
+}
+
+unsigned Edma::queue_of(uint32_t opt_word) const {
+    // PRI 4..7 are reserved on C64x; they are served as low priority.
+    return std::min<unsigned>(decode_opt(opt_word).priority, kEdmaQueues - 1);
+}
+
+unsigned Edma::queue_capacity(unsigned queue) const {
+    return std::max<uint32_t>(1u, pqar_.at(queue).value() & 0x7u);
+}
+
+void Edma::try_submit(unsigned channel) {
+    const uint64_t bit = 1ull << channel;
+    if (!(er_ & bit) || !enabled_)
+        return;
+    if (!(eer_ & bit) && !(forced_ & bit))
+        return;
+    const unsigned q = queue_of(param_word(channel * kEdmaEntryBytes / 4));
+    if (queues_[q].size() >= queue_capacity(q)) {
+        ++queue_stats_[q].blocked;  // retried when a TR of this queue finishes
+        return;
+    }
+    er_ &= ~bit;
+    forced_ &= ~bit;
+    submit_channel(channel);
+}
+
+void Edma::retry_pending() {
+    for (unsigned ch = 0; ch < kEdmaChannels; ++ch) {
+        if ((er_ >> ch) & 1u)
+            try_submit(ch);
+    }
+}
+
+namespace {
+
+// Address streams of one side (source or destination) for a TR of `elements` per line.
+// 2D side: elements of a line (array) are contiguous, FRMIDX is the start-to-start offset of
+// consecutive arrays (the CSL VP example programs FRMIDX = line bytes for packed lines).
+// 1D side: fixed/increment/decrement by the element size; index mode steps ELEIDX between
+// elements and FRMIDX from the last element of a frame to the first of the next.
+struct Steps {
+    int64_t elem = 0;
+    int64_t frame_end = 0;  // 1D: last element of a frame -> first of the next
+    int64_t line = 0;       // start-to-start of consecutive lines of `elements`
+};
+
+Steps side_steps(bool is_2d, EdmaAddressMode mode, uint32_t esize, int32_t eleidx, int32_t frmidx,
+                 uint32_t elements) {
+    const int64_t es = esize;
+    Steps s;
+    if (is_2d) {
+        s.elem = mode == EdmaAddressMode::kFixed       ? 0
+                 : mode == EdmaAddressMode::kDecrement ? -es
+                                                       : es;
+        s.line = mode == EdmaAddressMode::kFixed ? 0 : frmidx;
+        s.frame_end = s.line;
+        return s;
+    }
+    switch (mode) {
+        case EdmaAddressMode::kFixed:
+            break;
+        case EdmaAddressMode::kIncrement:
+            s.elem = es;
+            s.frame_end = es;
+            break;
+        case EdmaAddressMode::kDecrement:
+            s.elem = -es;
+            s.frame_end = -es;
+            break;
+        case EdmaAddressMode::kIndex:
+            s.elem = eleidx;
+            s.frame_end = frmidx;
+            break;
+    }
+    s.line = static_cast<int64_t>(elements > 0 ? elements - 1 : 0) * s.elem + s.frame_end;
+    return s;
+}
+
+uint32_t advance(uint32_t addr, int64_t delta) {
+    return static_cast<uint32_t>(static_cast<int64_t>(addr) + delta);
+}
+
+}  // namespace
+
+void Edma::submit_channel(unsigned channel) {
+    EdmaParam p = param(channel);
+    const EdmaOptions opt = p.options();
+    const uint32_t es = edma_element_bytes(opt.esize);
+    EdmaChannelStats& s = channel_stats_[channel];
+    if (p.elecnt() == 0 || es == 0) {
+        ++s.null_events;  // the null entry (or a reserved ESIZE): nothing to move
+        return;
+    }
+    const bool two_d = opt.src_2d || opt.dst_2d;
+    Request r;
+    r.channel = channel;
+    r.queue = queue_of(p.opt);
+    r.opt = opt;
+    r.esize = es;
+    r.event_time = event_time_[channel];
+    bool element_sync_1d = false;
+    if (!two_d && !opt.frame_sync) {
+        element_sync_1d = true;  // one element per event
+        r.elements = 1;
+        r.lines = 1;
+        r.final = p.elecnt() == 1 && p.frmcnt() == 0;
+    } else if (!opt.frame_sync || !two_d) {
+        r.elements = p.elecnt();  // 1D frame sync: a frame; 2D array sync: an array
+        r.lines = 1;
+        r.final = p.frmcnt() == 0;
+    } else {
+        r.elements = p.elecnt();  // 2D block sync: the whole block
+        r.lines = p.frmcnt() + 1;
+        r.final = true;
+    }
+    const Steps ss = side_steps(opt.src_2d, opt.sum, es, p.eleidx(), p.frmidx(), p.elecnt());
+    const Steps ds = side_steps(opt.dst_2d, opt.dum, es, p.eleidx(), p.frmidx(), p.elecnt());
+    r.src = {p.src, ss.elem, ss.line};
+    r.dst = {p.dst, ds.elem, ds.line};
+
+    // The controller updates the entry for the next event as the TR leaves (hardware does so
+    // at submission, so the TR carries a snapshot of the parameters).
+    if (r.final) {
+        if (opt.link) {
+            const auto target = edma_entry_of_link(p.link());
+            if (target) {
+                p = param(*target);
+            } else {
+                ++s.link_errors;
+                p.cnt = 0;
+            }
+        } else {
+            p.cnt = 0;  // exhausted: a further event is a null transfer
+        }
+    } else if (element_sync_1d) {
+        if (p.elecnt() > 1) {
+            p.set_counts(p.frmcnt(), p.elecnt() - 1);
+            p.src = advance(p.src, ss.elem);
+            p.dst = advance(p.dst, ds.elem);
+        } else {
+            p.set_counts(p.frmcnt() - 1, p.elerld());
+            p.src = advance(p.src, ss.frame_end);
+            p.dst = advance(p.dst, ds.frame_end);
+        }
+    } else {
+        p.set_counts(p.frmcnt() - 1, p.elecnt());
+        p.src = advance(p.src, ss.line);
+        p.dst = advance(p.dst, ds.line);
+    }
+    set_param(channel, p);
+    push_request(std::move(r));
+}
+
+void Edma::submit_qdma() {
+    const EdmaParam p = qdma.request();
+    const EdmaOptions opt = p.options();
+    const uint32_t es = edma_element_bytes(opt.esize);
+    EdmaChannelStats& s = channel_stats_[kQdmaChannel];
+    ++s.events;
+    if (p.elecnt() == 0 || es == 0) {
+        ++s.null_events;
+        return;
+    }
+    // A QDMA request is one TR for the whole transfer (frame-synchronised, no linking).
+    Request r;
+    r.channel = kQdmaChannel;
+    r.qdma = true;
+    r.queue = queue_of(p.opt);
+    r.opt = opt;
+    r.esize = es;
+    r.elements = p.elecnt();
+    r.lines = p.frmcnt() + 1;
+    r.final = true;
+    r.event_time = sc_time_stamp();
+    const Steps ss = side_steps(opt.src_2d, opt.sum, es, p.eleidx(), p.frmidx(), p.elecnt());
+    const Steps ds = side_steps(opt.dst_2d, opt.dum, es, p.eleidx(), p.frmidx(), p.elecnt());
+    r.src = {p.src, ss.elem, ss.line};
+    r.dst = {p.dst, ds.elem, ds.line};
+    push_request(std::move(r));
+    mirror();
+}
+
+void Edma::push_request(Request r) {
+    r.submit_time = sc_time_stamp();
+    const unsigned q = r.queue;
+    queues_[q].push_back(std::move(r));
+    queue_stats_[q].max_length = std::max<uint64_t>(queue_stats_[q].max_length, queues_[q].size());
+    work_event_.notify(sc_core::SC_ZERO_TIME);
+}
+
+// ---------------------------------------------------------------------------------------
+// Transfer controller
+
+void Edma::tc_thread() {
+    for (;;) {
+        Request* r = nullptr;
+        unsigned q = 0;
+        if (enabled_) {
+            for (q = 0; q < kEdmaQueues; ++q) {
+                if (!queues_[q].empty()) {
+                    r = &queues_[q].front();
+                    break;
+                }
+            }
+        }
+        if (r == nullptr) {
+            wait(work_event_);
+            continue;
+        }
+        if (!r->started) {
+            // TR set-up in the TC; arbitration runs again afterwards, so a more urgent TR
+            // that arrived meanwhile goes first.
+            wait(clock().delay_for(sc_time_stamp(), config_.tr_latency_cycles));
+            r->started = true;
+            r->start_time = sc_time_stamp();
+            queue_stats_[q].max_wait =
+                std::max(queue_stats_[q].max_wait, r->start_time - r->submit_time);
+            continue;
+        }
+        sc_time delay = sc_core::SC_ZERO_TIME;
+        const sc_time burst_start = sc_time_stamp();
+        run_burst(*r, delay);
+        sc_time end = burst_start + delay;
+        end += clock().delay_for(end, config_.burst_overhead_cycles);
+        wait(end - burst_start);
+        queue_stats_[q].busy += sc_time_stamp() - burst_start;
+        ++queue_stats_[q].bursts;
+        ++channel_stats_[r->channel].bursts;
+        if (r->error || r->line >= r->lines) {
+            finish(*r, q);
+            queues_[q].pop_front();
+            retry_pending();
+            mirror();
+        }
+    }
+}
+
+void Edma::run_burst(Request& r, sc_time& delay) {
+    const uint32_t es = r.esize;
+    const uint32_t remaining = r.elements - r.element;
+    uint32_t k = std::max<uint32_t>(1u, config_.burst_bytes / es);
+    k = std::min(k, remaining);
+    if (!streams_contiguously(r.src.elem_step, es) || !streams_contiguously(r.dst.elem_step, es)) {
+        k = 1;  // scattered elements (index mode): one element per transaction
+    }
+    const uint32_t bytes = k * es;
+    if (read_buf_.size() < bytes) {
+        read_buf_.resize(bytes);
+        write_buf_.resize(bytes);
+    }
+
+    // Start address of the k-element run on one side, and where element j sits in the buffer.
+    auto run_address = [&](const Side& side) {
+        const uint32_t first =
+            advance(side.start, static_cast<int64_t>(r.line) * side.line_step +
+                                    static_cast<int64_t>(r.element) * side.elem_step);
+        return side.elem_step < 0 ? advance(first, side.elem_step * (k - 1)) : first;
+    };
+    auto prepare = [&](tlm::tlm_generic_payload& tx, MasterIdExtension* ext, const Side& side,
+                       tlm::tlm_command cmd, uint8_t* buf) {
+        tx.set_command(cmd);
+        tx.set_address(run_address(side));
+        tx.set_data_ptr(buf);
+        tx.set_data_length(bytes);
+        // A fixed address (FIFO window) is a TLM streaming burst of element-size beats.
+        tx.set_streaming_width(side.elem_step == 0 ? es : bytes);
+        tx.set_byte_enable_ptr(nullptr);
+        tx.set_byte_enable_length(0);
+        tx.set_dmi_allowed(false);
+        tx.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+        ext->kind = r.qdma ? MasterKind::kQdma : MasterKind::kEdma;
+        ext->priority = static_cast<uint8_t>(r.queue);
+        ext->channel = static_cast<uint16_t>(r.channel);
+    };
+
+    prepare(read_tx_, read_ext_, r.src, tlm::TLM_READ_COMMAND, read_buf_.data());
+    out->b_transport(read_tx_, delay);
+    if (!read_tx_.is_response_ok()) {
+        r.error = true;
+        return;
+    }
+    // Element order differs when exactly one side walks downwards.
+    if ((r.src.elem_step < 0) != (r.dst.elem_step < 0) && k > 1) {
+        for (uint32_t j = 0; j < k; ++j) {
+            std::memcpy(&write_buf_[(k - 1 - j) * es], &read_buf_[j * es], es);
+        }
+    } else {
+        std::memcpy(write_buf_.data(), read_buf_.data(), bytes);
+    }
+    prepare(write_tx_, write_ext_, r.dst, tlm::TLM_WRITE_COMMAND, write_buf_.data());
+    out->b_transport(write_tx_, delay);
+    if (!write_tx_.is_response_ok()) {
+        r.error = true;
+        return;
+    }
+    r.bytes += bytes;
+    r.element += k;
+    if (r.element >= r.elements) {
+        r.element = 0;
+        ++r.line;
+    }
+}
+
+void Edma::finish(Request& r, unsigned queue) {
+    const sc_time now = sc_time_stamp();
+    EdmaChannelStats& s = channel_stats_[r.channel];
+    EdmaQueueStats& qs = queue_stats_[queue];
+    ++s.requests;
+    ++qs.requests;
+    s.bytes += r.bytes;
+    qs.bytes += r.bytes;
+    const sc_time start_latency = r.start_time - r.event_time;
+    const sc_time end_latency = now - r.event_time;
+    s.total_start_latency += start_latency;
+    s.max_start_latency = std::max(s.max_start_latency, start_latency);
+    s.total_end_latency += end_latency;
+    s.max_end_latency = std::max(s.max_end_latency, end_latency);
+    if (r.error) {
+        ++s.bus_errors;  // no completion code: the transfer did not happen
+    } else if (r.final) {
+        ++s.completions;
+        if (r.opt.tcint)
+            post_completion(r.opt.tcc);
+    } else if (r.opt.atcint) {
+        post_completion(r.opt.atcc);
+    }
+    if (observer_) {
+        EdmaTrRecord rec;
+        rec.channel = r.channel;
+        rec.queue = queue;
+        rec.event_time = r.event_time;
+        rec.start_time = r.start_time;
+        rec.end_time = now;
+        rec.bytes = r.bytes;
+        rec.final = r.final;
+        rec.error = r.error;
+        observer_(rec);
+    }
+}
+
+void Edma::post_completion(unsigned code) {
+    const uint64_t bit = 1ull << (code & 63u);
+    cipr_ |= bit;
+    if (cier_ & bit)
+        irq.pulse();
+    // Chaining: the completion code names the channel to trigger (CCER enables it; the
+    // chained event does not need EER, as for ESR).
+    if (ccer_ & bit)
+        latch_event(code & 63u, true, true);
+    mirror();
+}
+
+const EdmaChannelStats& Edma::channel_stats(unsigned channel) const {
+    return channel_stats_.at(channel);
+}
+
+const EdmaQueueStats& Edma::queue_stats(unsigned queue) const {
+    return queue_stats_.at(queue);
+}
+
+size_t Edma::queue_length(unsigned queue) const {
+    return queues_.at(queue).size();
+}
+
+}  // namespace dm642
