@@ -1,0 +1,2 @@
+dm642_add_gtest(test_edma_param SOURCES test_edma_param.cpp LIBS dm642_model_edma)
+dm642_add_gtest(test_edma_registers SOURCES test_edma_registers.cpp LIBS dm642_model_edma)
