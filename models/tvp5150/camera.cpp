@@ -1,0 +1,110 @@
+#include "models/tvp5150/camera.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "models/core/params.h"
+
+namespace dm642 {
+
+namespace {
+
+uint64_t splitmix64(uint64_t x) {
+    x += 0x9E3779B97F4A7C15ull;
+    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+    return x ^ (x >> 31);
+}
+
+}  // namespace
+
+CameraTiming camera_timing_from(const Config& config, bool right) {
+    CameraTiming t;
+    const double us_per_cycle = 1e6 / static_cast<double>(Tvp5150Camera::kByteClockHz);
+    const double phase_us =
+        config.get_double(right ? "camera.right_phase_us" : "camera.left_phase_us");
+    t.phase_cycles = static_cast<uint64_t>(std::llround(phase_us / us_per_cycle));
+    t.jitter_cycles =
+        static_cast<uint64_t>(std::llround(config.get_double("camera.jitter_us") / us_per_cycle));
+    t.jitter_seed =
+        static_cast<uint64_t>(config.get_int("camera.jitter_seed")) * 2 + (right ? 1 : 0);
+    return t;
+}
+
+Tvp5150Camera::Tvp5150Camera(sc_core::sc_module_name name, CameraTiming timing,
+                             FrameProvider frames)
+    : sc_core::sc_module(name), timing_(std::move(timing)), frames_(std::move(frames)) {
+    line_bytes_.resize(bt656::kLineBytes);
+    SC_METHOD(emit_line);
+    sensitive << line_event_;
+    dont_initialize();
+    if (load_frame())
+        line_event_.notify(clock_.time_of_cycle(frame_start_));
+}
+
+uint64_t Tvp5150Camera::jitter_of(uint64_t k) const {
+    if (timing_.jitter_cycles == 0)
+        return 0;
+    return splitmix64(timing_.jitter_seed * 0x100000001B3ull ^ k) % (timing_.jitter_cycles + 1);
+}
+
+uint64_t Tvp5150Camera::frame_start_cycle(uint64_t k) const {
+    uint64_t start = timing_.phase_cycles + jitter_of(0);
+    for (uint64_t i = 1; i <= k; ++i) {
+        const uint64_t nominal = timing_.phase_cycles + i * kFrameCycles + jitter_of(i);
+        start = std::max(nominal, start + kFrameCycles);
+    }
+    return start;
+}
+
+// Prepares frame slot frame_ (already counted up); false once the stream has ended.
+bool Tvp5150Camera::load_frame() {
+    if (timing_.frames != 0 && frame_ >= timing_.frames)
+        return false;
+    if (frame_ == 0) {
+        frame_start_ = frame_start_cycle(0);
+    } else {
+        const uint64_t nominal = timing_.phase_cycles + frame_ * kFrameCycles + jitter_of(frame_);
+        frame_start_ = std::max(nominal, frame_start_ + kFrameCycles);
+    }
+    line_ = 1;
+    if (timing_.dropped_frames.count(frame_) != 0) {
+        frame_valid_ = false;
+        ++stats_.frames_dropped;
+        return true;
+    }
+    const cv::Mat image = frames_ ? frames_(frame_) : cv::Mat();
+    if (image.empty())
+        return false;
+    picture_ = fit_to_pal(image, &fit_);
+    frame_valid_ = true;
+    ++stats_.frames_delivered;
+    stats_.frame_start_times.push_back(clock_.time_of_cycle(frame_start_));
+    return true;
+}
+
+void Tvp5150Camera::emit_line() {
+    if (frame_valid_) {
+        line_bytes_.resize(bt656::kLineBytes);
+        bt656::encode_line(picture_, line_, line_bytes_.data());
+        if (filter_)
+            filter_(frame_, line_, line_bytes_);
+        ++stats_.lines_emitted;
+        if (sink_ != nullptr) {
+            sink_->on_line(line_bytes_.data(), line_bytes_.size(), sc_core::sc_time_stamp());
+        }
+    } else {
+        line_ = bt656::kLinesPerFrame;  // a dropped slot stays silent: skip to the next frame
+    }
+    if (++line_ > bt656::kLinesPerFrame) {
+        const uint64_t previous_start = frame_start_;
+        ++frame_;
+        frame_start_ = previous_start;
+        if (!load_frame())
+            return;
+    }
+    const uint64_t cycle = frame_start_ + static_cast<uint64_t>(line_ - 1) * bt656::kLineBytes;
+    line_event_.notify(clock_.time_of_cycle(cycle) - sc_core::sc_time_stamp());
+}
+
+}  // namespace dm642

@@ -1,0 +1,96 @@
+// A PAL camera feeding a TVP5150 decoder: replays frames (cv::Mat of any size, fitted by
+// fit_to_pal) at 625/50 timing and hands each BT.656 line to a Bt656Sink at the time its
+// first byte appears. One SystemC event per line; no per-sample activity.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <systemc>
+
+#include <cstdint>
+#include <functional>
+#include <set>
+#include <vector>
+
+#include "models/core/clock.h"
+#include "models/tvp5150/bt656.h"
+#include "models/tvp5150/bt656_sink.h"
+#include "models/tvp5150/pal_fit.h"
+
+namespace dm642 {
+
+struct CameraTiming {
+    // Start of frame 0 line 1 (the first EAV), in 27 MHz byte clocks from t = 0. Two cameras
+    // are not genlocked, so each gets its own phase.
+    uint64_t phase_cycles = 0;
+    // Frame k starts late by a uniform pseudo-random amount in [0, jitter] byte clocks after
+    // its nominal slot (phase + k * 1728 * 625), and never before the previous frame ended;
+    // deterministic per seed.
+    uint64_t jitter_cycles = 0;
+    uint64_t jitter_seed = 1;
+    // Frames (0-based) that are not delivered: the camera emits nothing during their slot.
+    std::set<uint64_t> dropped_frames;
+    // Frame slots to run (including dropped ones); 0 = until the provider returns an empty
+    // image.
+    uint64_t frames = 0;
+};
+
+class Config;
+
+// Timing of the left (right = false) or right camera from camera.left_phase_us /
+// camera.right_phase_us, camera.jitter_us and camera.jitter_seed; frames and drops are the
+// scenario's business and stay at their defaults.
+CameraTiming camera_timing_from(const Config& config, bool right);
+
+class Tvp5150Camera : public sc_core::sc_module {
+public:
+    using FrameProvider = std::function<cv::Mat(uint64_t frame_index)>;
+    // A hook to corrupt a line before it leaves the decoder (fault injection: BT.656 sync
+    // errors, truncated lines). The vector may be resized.
+    using LineFilter = std::function<void(uint64_t frame, int line, std::vector<uint8_t>& bytes)>;
+
+    static constexpr uint64_t kByteClockHz = 27'000'000;
+    static constexpr uint64_t kFrameCycles = bt656::kLineBytes * bt656::kLinesPerFrame;
+
+    SC_HAS_PROCESS(Tvp5150Camera);
+    Tvp5150Camera(sc_core::sc_module_name name, CameraTiming timing, FrameProvider frames);
+
+    void bind(Bt656Sink& sink) { sink_ = &sink; }
+    void set_line_filter(LineFilter filter) { filter_ = std::move(filter); }
+
+    const CameraTiming& timing() const { return timing_; }
+    const ClockDomain& byte_clock() const { return clock_; }
+    // Start cycle (first EAV of line 1) of frame slot k, jitter included.
+    uint64_t frame_start_cycle(uint64_t k) const;
+
+    struct Stats {
+        uint64_t frames_delivered = 0;
+        uint64_t frames_dropped = 0;
+        uint64_t lines_emitted = 0;
+        std::vector<sc_core::sc_time> frame_start_times;  // delivered frames only
+    };
+    const Stats& stats() const { return stats_; }
+    // Fit of the last delivered frame (geometry of an any-size source in the PAL picture).
+    const PalFit& last_fit() const { return fit_; }
+
+private:
+    void emit_line();
+    bool load_frame();
+    uint64_t jitter_of(uint64_t k) const;
+
+    CameraTiming timing_;
+    FrameProvider frames_;
+    LineFilter filter_;
+    Bt656Sink* sink_ = nullptr;
+    ClockDomain clock_{"camera_byte_clock", kByteClockHz};
+    sc_core::sc_event line_event_;
+    uint64_t frame_ = 0;
+    uint64_t frame_start_ = 0;
+    PalFit fit_;
+    int line_ = 1;
+    bool frame_valid_ = false;
+    bt656::Frame422 picture_;
+    std::vector<uint8_t> line_bytes_;
+    Stats stats_;
+};
+
+}  // namespace dm642

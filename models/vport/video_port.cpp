@@ -1,0 +1,488 @@
+#include "models/vport/video_port.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "models/core/params.h"
+#include "models/tvp5150/bt656.h"
+#include "models/vport/half_scale.h"
+
+namespace dm642 {
+
+namespace {
+
+constexpr uint32_t kStatusClearable = vp::kFrmc | vp::kF2c | vp::kF1c;
+
+uint32_t round_up8(uint32_t n) {
+    return (n + 7u) & ~7u;
+}
+
+}  // namespace
+
+VideoPort::VideoPort(sc_core::sc_module_name name, const ClockDomain& bus_clock, Settings settings)
+    : Peripheral(name, vp::kRegisterWindowBytes, bus_clock),
+      fifo_in("fifo_in"),
+      settings_(settings) {
+    for (Register* r : {&vpctl, &vpstat, &vpie, &vpis, &vcastat, &vcactl, &vcastrt1, &vcastop1,
+                        &vcastrt2, &vcastop2, &vcavint, &vcathrld, &vcaevtct}) {
+        add_register(*r);
+    }
+    // Status bits are write-1-to-clear (S12 p.57).
+    vpis.on_write([](uint32_t written, uint32_t old) { return old & ~written; });
+    vcastat.on_write(
+        [](uint32_t written, uint32_t old) { return old & ~(written & kStatusClearable); });
+    vcactl.on_write([this](uint32_t written, uint32_t) {
+        if (written & vp::kRstch) {
+            reset_channel();
+            written &= ~vp::kRstch;  // self-clearing
+        }
+        return written;
+    });
+    vcathrld.on_write([this](uint32_t written, uint32_t) {
+        vcathrld.set(written);
+        configure_fifos();
+        return written;
+    });
+    fifo_in.register_b_transport(this, &VideoPort::fifo_transport);
+    fifo_in.register_transport_dbg(this, &VideoPort::fifo_transport_dbg);
+    configure_fifos();
+    SC_METHOD(update);
+    sensitive << update_event_;
+    dont_initialize();
+}
+
+void VideoPort::configure_fifos() {
+    const uint32_t fifo_bytes = settings_.fifo_bytes;
+    fifos_[idx(VpFifo::kY)].capacity = fifo_bytes / 2;
+    fifos_[idx(VpFifo::kCb)].capacity = fifo_bytes / 4;
+    fifos_[idx(VpFifo::kCr)].capacity = fifo_bytes / 4;
+    // VCTHRLD1 counts doublewords; Cb/Cr use half of it, rounded up to whole doublewords
+    // (assumption: the sources give "1/2 VCTHRLD1" only).
+    const uint32_t thr_dw = get_field(vcathrld.value(), 0, 10);
+    fifos_[idx(VpFifo::kY)].threshold = thr_dw * 8;
+    fifos_[idx(VpFifo::kCb)].threshold = (thr_dw + 1) / 2 * 8;
+    fifos_[idx(VpFifo::kCr)].threshold = (thr_dw + 1) / 2 * 8;
+}
+
+VideoPort::CaptureSetup VideoPort::capture_setup(const Config& config) {
+    CaptureSetup s;
+    const auto thr_bytes = static_cast<uint32_t>(config.get_int("vp.threshold_bytes"));
+    const uint32_t thr_dw = std::min<uint32_t>((thr_bytes + 7) / 8, 0x3FF);
+    s.vcathrld = set_field(set_field(0, 0, 10, thr_dw), 16, 10, thr_dw);
+    const bool scale = config.get_bool("vp.scale_half");
+    const std::string field = config.get_string("vp.capture_field");
+    s.vcactl = vp::kVcen | vp::kCon | (scale ? vp::kScale : 0u);
+    if (field == "field1")
+        s.vcactl |= vp::kCf1;
+    else if (field == "field2")
+        s.vcactl |= vp::kCf2;
+    else
+        s.vcactl |= vp::kFrame;
+    const uint32_t line_bytes = round_up8(scale ? 360 : 720);
+    const uint32_t events =
+        thr_dw == 0 ? 0 : (bt656::kFieldLines * line_bytes + thr_dw * 8 - 1) / (thr_dw * 8);
+    s.vcaevtct = set_field(set_field(0, 0, 12, events), 16, 12, events);
+    s.vpie = vp::kVie | vp::kCovra | vp::kCcmpa | vp::kSerra;
+    return s;
+}
+
+void VideoPort::apply(const CaptureSetup& setup) {
+    debug_write32(vp::kVcathrld, setup.vcathrld);
+    debug_write32(vp::kVcaevtct, setup.vcaevtct);
+    debug_write32(vp::kVpie, setup.vpie);
+    debug_write32(vp::kVcactl, setup.vcactl);
+}
+
+void VideoPort::program_capture(const Config& config) {
+    apply(capture_setup(config));
+}
+
+void VideoPort::reset_channel() {
+    for (Fifo& f : fifos_) {
+        f.data.clear();
+        f.pending.clear();
+        f.schedule.clear();
+        f.accepted = 0;
+        f.events_issued = 0;
+        f.awaiting_service = false;
+    }
+    in_field_ = false;
+    capturing_ = false;
+    frame_has_field1_ = false;
+    vcastat.set(0);
+}
+
+// ---------------------------------------------------------------------------------------
+// FIFO level as a function of time.
+
+uint64_t VideoPort::pending_arrived_by(const Fifo& fifo, uint64_t cycle) const {
+    uint64_t n = 0;
+    for (const Segment& s : fifo.schedule) {
+        if (s.arrival(s.consumed) > cycle)
+            break;
+        uint64_t arrived = s.count;
+        if (cycle < s.last)
+            arrived = std::min<uint64_t>(s.count, (cycle - s.first) / s.period + 1);
+        n += arrived - s.consumed;
+        if (arrived < s.count)
+            break;
+    }
+    return n;
+}
+
+std::optional<uint64_t> VideoPort::arrival_of_pending(const Fifo& fifo, uint64_t index) const {
+    for (const Segment& s : fifo.schedule) {
+        const uint64_t remaining = s.count - s.consumed;
+        if (index < remaining)
+            return s.arrival(s.consumed + index);
+        index -= remaining;
+    }
+    return std::nullopt;
+}
+
+void VideoPort::advance_fifo(Fifo& fifo, uint64_t cycle) {
+    while (!fifo.schedule.empty()) {
+        Segment& s = fifo.schedule.front();
+        if (s.arrival(s.consumed) > cycle)
+            break;
+        uint64_t arrived = s.count;
+        if (cycle < s.last)
+            arrived = std::min<uint64_t>(s.count, (cycle - s.first) / s.period + 1);
+        const uint64_t k = arrived - s.consumed;
+        const uint64_t space = fifo.capacity - fifo.data.size();
+        const uint64_t acc = std::min(k, space);
+        fifo.data.insert(fifo.data.end(), fifo.pending.begin(), fifo.pending.begin() + acc);
+        fifo.pending.erase(fifo.pending.begin(), fifo.pending.begin() + acc);
+        fifo.accepted += acc;
+        if (k > acc) {
+            // Assumption (hardware behaviour not found): bytes that find the FIFO full are
+            // discarded; capture continues with the next byte that fits.
+            fifo.pending.erase(fifo.pending.begin(), fifo.pending.begin() + (k - acc));
+            fifo.dropped += k - acc;
+            if (!fifo.first_overrun_cycle)
+                fifo.first_overrun_cycle = s.arrival(s.consumed + acc);
+            set_status(vp::kCovra);
+        }
+        fifo.peak = std::max<uint32_t>(fifo.peak, static_cast<uint32_t>(fifo.data.size()));
+        s.consumed += static_cast<uint32_t>(k);
+        if (s.consumed < s.count)
+            break;
+        fifo.schedule.pop_front();
+    }
+}
+
+void VideoPort::advance(uint64_t cycle) {
+    cycle = std::max(cycle, now_cycle_);  // never backwards (decoupled readers run ahead)
+    for (Fifo& f : fifos_)
+        advance_fifo(f, cycle);
+    now_cycle_ = cycle;
+    raise_events();
+}
+
+void VideoPort::raise_events() {
+    for (unsigned i = 0; i < 3; ++i) {
+        Fifo& f = fifos_[i];
+        if (f.threshold == 0 || f.awaiting_service)
+            continue;
+        // Event k means the k-th threshold-sized block has entered the FIFO; after it,
+        // events stay disabled until the EDMA's first read (S12 VCxTHRLD).
+        if (f.accepted / f.threshold > f.events_issued) {
+            ++f.events_issued;
+            f.awaiting_service = true;
+            ++stats_.events[i];
+            edma_event[i].pulse();
+        }
+    }
+}
+
+void VideoPort::reschedule() {
+    std::optional<uint64_t> best;
+    auto consider = [&best](std::optional<uint64_t> c) {
+        if (c && (!best || *c < *best))
+            best = c;
+    };
+    for (const Fifo& f : fifos_) {
+        consider(arrival_of_pending(f, f.capacity - f.data.size()));  // first overflow
+        if (f.threshold != 0 && !f.awaiting_service) {
+            const uint64_t target = (f.events_issued + 1) * f.threshold;
+            if (f.accepted >= target)
+                consider(now_cycle_);
+            else
+                consider(arrival_of_pending(f, target - f.accepted - 1));
+        }
+    }
+    update_event_.cancel();
+    if (!best)
+        return;
+    const sc_core::sc_time when = pixel_clock_.time_of_cycle(std::max(*best, now_cycle_));
+    const sc_core::sc_time now = sc_core::sc_time_stamp();
+    update_event_.notify(when > now ? when - now : sc_core::SC_ZERO_TIME);
+}
+
+void VideoPort::update() {
+    advance(pixel_clock_.cycle_at(sc_core::sc_time_stamp()));
+    reschedule();
+}
+
+uint32_t VideoPort::fill_level(VpFifo which, const sc_core::sc_time& t) const {
+    const Fifo& f = fifos_[idx(which)];
+    const uint64_t c = pixel_clock_.cycle_at(t);
+    const uint64_t size = f.data.size();
+    if (c <= now_cycle_)
+        return static_cast<uint32_t>(size);
+    return static_cast<uint32_t>(size +
+                                 std::min<uint64_t>(f.capacity - size, pending_arrived_by(f, c)));
+}
+
+uint32_t VideoPort::peak_fill(VpFifo which) const {
+    return std::max(fifos_[idx(which)].peak, fill_level(which, sc_core::sc_time_stamp()));
+}
+
+std::optional<sc_core::sc_time> VideoPort::first_overrun(VpFifo which) const {
+    const auto& c = fifos_[idx(which)].first_overrun_cycle;
+    if (!c)
+        return std::nullopt;
+    return pixel_clock_.time_of_cycle(*c);
+}
+
+std::optional<sc_core::sc_time> VideoPort::first_overrun() const {
+    std::optional<sc_core::sc_time> best;
+    for (unsigned i = 0; i < 3; ++i) {
+        const auto t = first_overrun(static_cast<VpFifo>(i));
+        if (t && (!best || *t < *best))
+            best = t;
+    }
+    return best;
+}
+
+// ---------------------------------------------------------------------------------------
+// Status and interrupt.
+
+void VideoPort::set_status(uint32_t bits) {
+    const uint32_t newly = bits & ~vpis.value();
+    vpis.set(vpis.value() | bits);
+    update_irq(newly);
+}
+
+void VideoPort::update_irq(uint32_t newly_set) {
+    const uint32_t ie = vpie.value();
+    if ((ie & vp::kVie) != 0 && (newly_set & ie & ~vp::kVie) != 0)
+        irq.pulse();
+}
+
+// ---------------------------------------------------------------------------------------
+// BT.656 input.
+
+void VideoPort::start_field(bool field2) {
+    in_field_ = true;
+    field2_ = field2;
+    field_lines_ = 0;
+    field_events_start_ = static_cast<uint32_t>(stats_.events[idx(VpFifo::kY)]);
+    capturing_ = false;
+    const uint32_t ctl = vcactl.value();
+    if ((ctl & vp::kVcen) == 0 || (ctl & vp::kBlkcap) != 0 || (ctl & vp::kCmodeMask) != 0) {
+        if (!field2)
+            frame_has_field1_ = false;
+        return;
+    }
+    const uint32_t st = vcastat.value();
+    const bool continuous = (ctl & vp::kCon) != 0;
+    bool want = true;
+    if (ctl & vp::kFrame) {
+        // A frame is field 1 followed by field 2; a field 2 without its field 1 is skipped.
+        want = field2 ? frame_has_field1_ : true;
+        if (!continuous && (st & vp::kFrmc))
+            want = false;
+        if (!field2)
+            frame_has_field1_ = want;
+    } else {
+        const bool cf1 = ctl & vp::kCf1, cf2 = ctl & vp::kCf2;
+        if (cf1 != cf2)
+            want = field2 ? cf2 : cf1;
+        if (!continuous && (st & (field2 ? vp::kF2c : vp::kF1c)))
+            want = false;
+    }
+    capturing_ = want;
+}
+
+void VideoPort::complete_field() {
+    if (capturing_) {
+        ++stats_.fields_captured;
+        stats_.events_per_field.push_back(static_cast<uint32_t>(stats_.events[idx(VpFifo::kY)]) -
+                                          field_events_start_);
+        stats_.field_complete_times.push_back(sc_core::sc_time_stamp());
+        uint32_t st = vcastat.value() | (field2_ ? vp::kF2c : vp::kF1c);
+        uint32_t newly = 0;
+        if (vcactl.value() & vp::kFrame) {
+            if (field2_) {
+                st |= vp::kFrmc;
+                ++stats_.frames_captured;
+                newly = vp::kCcmpa;
+            }
+        } else {
+            newly = vp::kCcmpa;
+        }
+        vcastat.set(st);
+        if (newly != 0)
+            set_status(newly);
+    }
+    capturing_ = false;
+    in_field_ = false;
+    if (field2_)
+        frame_has_field1_ = false;
+}
+
+void VideoPort::push_line(Fifo& fifo, const uint8_t* bytes, uint32_t count, uint64_t first,
+                          uint64_t period, uint64_t last) {
+    // Every captured line starts on a doubleword boundary (S12): pad with zeros
+    // (the pad value is an assumption).
+    const uint32_t padded = round_up8(count);
+    fifo.pending.insert(fifo.pending.end(), bytes, bytes + count);
+    fifo.pending.insert(fifo.pending.end(), padded - count, 0);
+    fifo.schedule.push_back(Segment{first, period, last, padded});
+}
+
+void VideoPort::capture_line(const uint8_t* active, size_t n_active, uint64_t a0) {
+    const size_t n = std::min(n_active, bt656::kActiveBytes);
+    if (n < bt656::kActiveBytes)
+        ++stats_.short_lines;
+    uint8_t y[720], cb[360], cr[360];
+    std::memset(y, bt656::kBlankY, sizeof y);
+    std::memset(cb, bt656::kBlankC, sizeof cb);
+    std::memset(cr, bt656::kBlankC, sizeof cr);
+    for (size_t i = 0; i < n; ++i) {
+        const size_t pair = i / 4;
+        switch (i % 4) {
+            case 0:
+                cb[pair] = active[i];
+                break;
+            case 1:
+                y[2 * pair] = active[i];
+                break;
+            case 2:
+                cr[pair] = active[i];
+                break;
+            default:
+                y[2 * pair + 1] = active[i];
+                break;
+        }
+    }
+    // Byte k of the active area is sampled at cycle a0 + k; a filter output enters the FIFO
+    // when its last input has been sampled (pipeline latency of the filter not modelled).
+    const uint64_t last_y = a0 + 1439, last_cb = a0 + 1436, last_cr = a0 + 1438;
+    if (vcactl.value() & vp::kScale) {
+        uint8_t ys[360], cbs[180], crs[180];
+        half_scale_line(y, 720, ys);
+        half_scale_line(cb, 360, cbs);
+        half_scale_line(cr, 360, crs);
+        // Output j needs Y[2j+2] (byte 4j+5) and Cb[2j+2] (byte 8j+8), Cr byte 8j+10.
+        push_line(fifos_[0], ys, 360, a0 + 5, 4, last_y);
+        push_line(fifos_[1], cbs, 180, a0 + 8, 8, last_cb);
+        push_line(fifos_[2], crs, 180, a0 + 10, 8, last_cr);
+    } else {
+        push_line(fifos_[0], y, 720, a0 + 1, 2, last_y);
+        push_line(fifos_[1], cb, 360, a0, 4, last_cb);
+        push_line(fifos_[2], cr, 360, a0 + 2, 4, last_cr);
+    }
+    ++stats_.lines_captured;
+}
+
+void VideoPort::on_line(const uint8_t* bytes, size_t n, const sc_core::sc_time& start) {
+    const uint64_t c0 = pixel_clock_.next_cycle_at_or_after(start);
+    advance(pixel_clock_.cycle_at(sc_core::sc_time_stamp()));
+    ++stats_.lines_seen;
+    const std::vector<bt656::TimingCode> codes = bt656::find_timing_codes(bytes, n);
+    const bt656::TimingCode* sav = nullptr;
+    size_t sav_index = 0;
+    bool sync_error = false;
+    for (size_t k = 0; k < codes.size(); ++k) {
+        const bt656::CodeStatus status = codes[k].decoded.status;
+        if (status == bt656::CodeStatus::kUncorrectable) {
+            ++stats_.sync_errors;
+            sync_error = true;
+            continue;
+        }
+        if (status == bt656::CodeStatus::kCorrected)
+            ++stats_.corrected_codes;
+        if (sav == nullptr && !codes[k].decoded.h) {
+            sav = &codes[k];
+            sav_index = k;
+        }
+    }
+    if (sync_error)
+        set_status(vp::kSerra);
+    if (sav == nullptr) {
+        // Assumption: without a usable SAV the line is not captured.
+        ++stats_.lines_without_sav;
+    } else if (sav->decoded.v) {
+        if (in_field_)
+            complete_field();
+    } else {
+        if (!in_field_ || sav->decoded.f != field2_) {
+            if (in_field_)
+                complete_field();
+            start_field(sav->decoded.f);
+        }
+        if (capturing_) {
+            const size_t begin = sav->position + 4;
+            const size_t stop = sav_index + 1 < codes.size() ? codes[sav_index + 1].position : n;
+            capture_line(bytes + begin, stop > begin ? stop - begin : 0, c0 + begin);
+        }
+        ++field_lines_;
+        uint32_t st = vcastat.value();
+        st = set_field(st, 16, 12, field_lines_);
+        st = set_field(st, 12, 1, field2_ ? 1 : 0);
+        st = set_field(st, 0, 12, capturing_ ? (vcactl.value() & vp::kScale ? 360 : 720) : 0);
+        vcastat.set(st);
+    }
+    reschedule();
+}
+
+// ---------------------------------------------------------------------------------------
+// FIFO data window.
+
+void VideoPort::fifo_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay) {
+    if (tx.get_byte_enable_ptr() != nullptr) {
+        tx.set_response_status(tlm::TLM_BYTE_ENABLE_ERROR_RESPONSE);
+        return;
+    }
+    const uint64_t offset = tx.get_address();
+    if (offset >= vp::kFifoWindowBytes) {
+        tx.set_response_status(tlm::TLM_ADDRESS_ERROR_RESPONSE);
+        return;
+    }
+    if (!tx.is_read()) {
+        tx.set_response_status(tlm::TLM_COMMAND_ERROR_RESPONSE);
+        return;
+    }
+    advance(pixel_clock_.cycle_at(sc_core::sc_time_stamp() + delay));
+    Fifo& f = fifos_[offset / 8];
+    f.awaiting_service = false;  // service of the previous event begins
+    const size_t want = tx.get_data_length();
+    const size_t take = std::min(want, f.data.size());
+    unsigned char* out = tx.get_data_ptr();
+    std::copy(f.data.begin(), f.data.begin() + take, out);
+    f.data.erase(f.data.begin(), f.data.begin() + take);
+    if (take < want) {
+        // Assumption: reading an empty FIFO returns zeros (the EDMA read too early/much).
+        std::memset(out + take, 0, want - take);
+        stats_.underflow_bytes += want - take;
+    }
+    tx.set_response_status(tlm::TLM_OK_RESPONSE);
+    reschedule();
+}
+
+unsigned int VideoPort::fifo_transport_dbg(tlm::tlm_generic_payload& tx) {
+    const uint64_t offset = tx.get_address();
+    if (!tx.is_read() || offset >= vp::kFifoWindowBytes) {
+        tx.set_response_status(tlm::TLM_ADDRESS_ERROR_RESPONSE);
+        return 0;
+    }
+    const Fifo& f = fifos_[offset / 8];
+    const size_t take = std::min<size_t>(tx.get_data_length(), f.data.size());
+    std::copy(f.data.begin(), f.data.begin() + take, tx.get_data_ptr());
+    tx.set_response_status(tlm::TLM_OK_RESPONSE);
+    return static_cast<unsigned int>(take);
+}
+
+}  // namespace dm642
