@@ -88,6 +88,20 @@ ParamSchema build_schema() {
               "dm642-facts.md 5 (S6, S12, S14 one line per event)"));
     s.add(choice("vp.scale_half", T::kBool, "true", "", {}, "hardware 1/2 scaling 720 -> 360",
                  "paper 2; dm642-facts.md 5 (S12 p.88)"));
+    s.add(choice("vp.capture_field", T::kChoice, "field1", "", {"field1", "field2", "frame"},
+                 "fields captured per frame (frame = field 1 then field 2)",
+                 "paper 2 (one 720x288 field -> 360x288); which field is an assumption"));
+    // --- Cameras (two PAL cameras, not genlocked; docs/models/tvp5150.md)
+    s.add(num("camera.left_phase_us", T::kDouble, "0", "us", 0, 40000,
+              "start of the left camera's first frame", "assumption: free-running camera"));
+    s.add(num("camera.right_phase_us", T::kDouble, "10000", "us", 0, 40000,
+              "start of the right camera's first frame",
+              "assumption: free-running camera, half a field after the left one"));
+    s.add(num("camera.jitter_us", T::kDouble, "0", "us", 0, 1000,
+              "each frame starts late by uniform [0, jitter] after its nominal slot",
+              "assumption: ideal crystal by default"));
+    s.add(num("camera.jitter_seed", T::kInt, "1", "", 0, 1e9, "seed of the frame jitter",
+              "testbench switch"));
     // --- EDMA
     s.add(choice("edma.vp_priority", T::kChoice, "medium", "", {"urgent", "high", "medium", "low"},
                  "transfer priority queue of the capture channels",
