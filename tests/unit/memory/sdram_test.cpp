@@ -1,0 +1,133 @@
+// SDRAM timing: expectations are hand-computed from the formula in docs/models/sdram.md with
+// the default timing (CL 3, tRCD 2, tRP 2, tRC 6, 64-bit bus, 8 column bits, 4 banks).
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+#include "models/core/params.h"
+#include "models/sdram/sdram.h"
+
+namespace dm642 {
+namespace {
+
+Sdram make_sdram(bool refresh = true) {
+    SdramTiming t;
+    t.refresh_enabled = refresh;
+    return Sdram(SdramGeometry{}, t);
+}
+
+TEST(Sdram, DecodePutsColumnsLowThenBankThenRow) {
+    const Sdram s = make_sdram();
+    EXPECT_EQ(s.geometry().row_bytes(), 2048u);
+    SdramAddress a = s.decode(8 * 5);
+    EXPECT_EQ(a.col, 5u);
+    EXPECT_EQ(a.bank, 0u);
+    EXPECT_EQ(a.row, 0u);
+    a = s.decode(2048 * 3 + 16);
+    EXPECT_EQ(a.bank, 3u);
+    EXPECT_EQ(a.row, 0u);
+    EXPECT_EQ(a.col, 2u);
+    a = s.decode(2048 * 4 * 7 + 2048);
+    EXPECT_EQ(a.bank, 1u);
+    EXPECT_EQ(a.row, 7u);
+}
+
+TEST(Sdram, RowIdleHitAndConflictCosts) {
+    Sdram s = make_sdram(false);
+    // idle bank: tRCD 2 + CL 3 + 128/8 = 21
+    SdramBurst b = s.access(0, 0, 128, true);
+    EXPECT_EQ(b.start_cycle, 0u);
+    EXPECT_EQ(b.end_cycle, 21u);
+    EXPECT_EQ(b.row_idle, 1u);
+    // row hit, queued behind the first: CL 3 + 16 = 19
+    b = s.access(0, 128, 128, true);
+    EXPECT_EQ(b.start_cycle, 21u);
+    EXPECT_EQ(b.end_cycle, 40u);
+    EXPECT_EQ(b.row_hits, 1u);
+    // write hit: no CAS latency charged, 64/8 = 8
+    b = s.access(0, 256, 64, false);
+    EXPECT_EQ(b.end_cycle, 48u);
+    // bank 0 row 1: conflict tRP 2 + tRCD 2 + CL 3 + 1 beat = 8
+    b = s.access(100, 2048 * 4, 8, true);
+    EXPECT_EQ(b.start_cycle, 100u);
+    EXPECT_EQ(b.end_cycle, 108u);
+    EXPECT_EQ(b.row_conflicts, 1u);
+    EXPECT_EQ(s.stats().bursts, 4u);
+    EXPECT_EQ(s.stats().data_cycles, 16u + 16u + 8u + 1u);
+}
+
+TEST(Sdram, UnalignedAndRowCrossingBursts) {
+    Sdram s = make_sdram(false);
+    // 8 bytes at offset 4 straddle two bus words: 2 beats; idle: 2 + 3 + 2
+    EXPECT_EQ(s.burst_cycles(4, 8, true), 7u);
+    // 16 bytes at 2040: 8 in bank 0 row 0, 8 in bank 1 row 0: two activations, two CAS.
+    const SdramBurst b = s.access(0, 2040, 16, true);
+    EXPECT_EQ(b.row_idle, 2u);
+    EXPECT_EQ(b.end_cycle, 2u * (2 + 3 + 1));
+}
+
+TEST(Sdram, BurstCyclesPredictsAccessWithoutChangingState) {
+    Sdram s = make_sdram(false);
+    const uint64_t predicted = s.burst_cycles(4096, 100, true);
+    EXPECT_EQ(s.stats().bursts, 0u);
+    const SdramBurst b = s.access(0, 4096, 100, true);
+    EXPECT_EQ(b.end_cycle - b.start_cycle, predicted);
+    EXPECT_EQ(s.burst_cycles(4096 + 100, 28, true), 3u + 4u);  // now a hit, 28 B from 4196
+}
+
+TEST(Sdram, RefreshPushesTheNextAccessAndClosesRows) {
+    Sdram s = make_sdram(true);
+    s.access(0, 0, 8, true);  // opens bank 0 row 0
+    // At the refresh slot 2075 the bus is idle: the refresh occupies 2075..2081.
+    const SdramBurst b = s.access(2075, 0, 8, true);
+    EXPECT_EQ(b.refreshes, 1u);
+    EXPECT_EQ(b.start_cycle, 2081u);
+    EXPECT_EQ(b.row_idle, 1u);  // the refresh precharged the open row
+    EXPECT_EQ(b.end_cycle, 2081u + 2 + 3 + 1);
+    EXPECT_EQ(s.stats().refresh_cycles, 6u);
+}
+
+TEST(Sdram, RefreshDueDuringABurstWaitsForItsEnd) {
+    Sdram s = make_sdram(true);
+    SdramBurst b = s.access(2070, 0, 128, true);  // 2070..2091 covers the 2075 slot
+    EXPECT_EQ(b.refreshes, 0u);
+    EXPECT_EQ(b.end_cycle, 2091u);
+    b = s.access(0, 128, 128, true);
+    EXPECT_EQ(b.refreshes, 1u);
+    EXPECT_EQ(b.start_cycle, 2091u + 6);
+    EXPECT_EQ(b.end_cycle, 2097u + 2 + 3 + 16);
+}
+
+TEST(Sdram, LongIdleGapCountsEveryRefreshSlot) {
+    Sdram s = make_sdram(true);
+    const SdramBurst b = s.access(10 * 2075 + 3, 0, 8, true);
+    EXPECT_EQ(s.stats().refreshes, 10u);
+    EXPECT_EQ(b.refreshes, 10u);
+    EXPECT_EQ(b.start_cycle, 10u * 2075 + 6);  // inside the 10th refresh, pushed to its end
+}
+
+TEST(Sdram, DisabledRefreshNeverStalls) {
+    Sdram s = make_sdram(false);
+    const SdramBurst b = s.access(5000, 0, 8, true);
+    EXPECT_EQ(b.start_cycle, 5000u);
+    EXPECT_EQ(s.stats().refreshes, 0u);
+}
+
+TEST(Sdram, OutOfRangeBurstThrows) {
+    Sdram s = make_sdram();
+    EXPECT_THROW(s.access(0, (32u << 20) - 4, 8, true), std::out_of_range);
+    EXPECT_THROW(s.access(0, 0, 0, true), std::out_of_range);
+}
+
+TEST(Sdram, ConfigDefaultsMatchTheBoardSetup) {
+    const Config config;
+    const SdramTiming t = sdram_timing_from(config);
+    EXPECT_EQ(t.refresh_period_cycles, 2075u);  // 15.6 us x 133 MHz, EVM SDTIM 0x81B (S16)
+    EXPECT_EQ(t.cas_latency, 3u);
+    const SdramGeometry g = sdram_geometry_from(config);
+    EXPECT_EQ(g.size_bytes, 32u << 20);
+    EXPECT_EQ(g.bus_bytes, 8u);
+}
+
+}  // namespace
+}  // namespace dm642
