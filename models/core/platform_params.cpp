@@ -151,30 +151,6 @@ ParamSchema build_schema() {
     s.add(num("dspbios.clk_prd_us", T::kInt, "1000", "us", 1, 1000000,
               "CLK tick period (timer 0 interrupt)",
               "dm642-facts.md 6 (S18: default 1 ms per interrupt)"));
-    // --- DSP/BIOS kernel overheads (SPRAA16D defers its numbers to a results file that was
-    // not retrieved: every count is an assumption, reasoning in docs/models/dspbios.md)
-    s.add(num("dspbios.hwi_entry_cycles", T::kInt, "60", "CPU cycles", 0, 100000,
-              "interrupt latency + HWI dispatcher prologue",
-              "assumption: pipeline refill + ~20 register saves on 2 .D units"));
-    s.add(num("dspbios.hwi_exit_cycles", T::kInt, "50", "CPU cycles", 0, 100000,
-              "HWI dispatcher epilogue + B IRP", "assumption: register restores + branch"));
-    s.add(num("dspbios.swi_post_cycles", T::kInt, "40", "CPU cycles", 0, 100000,
-              "SWI_post call", "assumption: queue insert with interrupts off"));
-    s.add(num("dspbios.swi_run_cycles", T::kInt, "90", "CPU cycles", 0, 100000,
-              "SWI scheduler dispatch + return per SWI run",
-              "assumption: partial register save on the system stack"));
-    s.add(num("dspbios.tsk_switch_cycles", T::kInt, "220", "CPU cycles", 0, 100000,
-              "TSK context switch (full context save/restore)",
-              "assumption: 64 GPRs + control registers on 2 .D units + ready-queue update"));
-    s.add(num("dspbios.sem_cycles", T::kInt, "50", "CPU cycles", 0, 100000,
-              "SEM_pend or SEM_post call (MBX = two of them)",
-              "assumption: count update + queue check with interrupts off"));
-    s.add(num("dspbios.clk_hwi_cycles", T::kInt, "120", "CPU cycles", 0, 100000,
-              "CLK tick work in the timer HWI (ltime, PRD/timeout list)",
-              "assumption: short list walk"));
-    s.add(num("dspbios.clk_prd_us", T::kInt, "1000", "us", 1, 1000000,
-              "CLK tick period (timer 0 interrupt)",
-              "dm642-facts.md 6 (S18: default 1 ms per interrupt)"));
     // --- Checks and run control
     s.add(num("budget.frame_ms", T::kDouble, "39", "ms", 0.001, 1e6,
               "ranging time budget per frame", "paper 4.2 Table 3 (about 39 ms)"));
