@@ -5,12 +5,14 @@ namespace dm642::cli {
 Command add_params_command(CLI::App& app);
 Command add_range_command(CLI::App& app);
 Command add_calibrate_command(CLI::App& app);
+Command add_evaluate_command(CLI::App& app);
 
 std::vector<Command> add_all_commands(CLI::App& app) {
     std::vector<Command> commands;
     commands.push_back(add_params_command(app));
     commands.push_back(add_range_command(app));
     commands.push_back(add_calibrate_command(app));
+    commands.push_back(add_evaluate_command(app));
     return commands;
 }
 

@@ -1,0 +1,395 @@
+#include "kernels/matching.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "kernels/errors.h"
+#include "kernels/pipeline.h"
+
+namespace dm642 {
+
+namespace {
+
+void check_inputs(const cv::Mat& left, const cv::Mat& right, const cv::Mat& mask,
+                  const MatchParams& p) {
+    if (left.empty() || right.empty())
+        throw_input_error("", "match", "empty image");
+    if (left.type() != CV_8UC1 || right.type() != CV_8UC1) {
+        throw_input_error("", "match", "images must be 8-bit single channel (CV_8UC1)");
+    }
+    if (left.size() != right.size()) {
+        throw_input_error("", "match",
+                          "left " + std::to_string(left.cols) + "x" + std::to_string(left.rows) +
+                              " and right " + std::to_string(right.cols) + "x" +
+                              std::to_string(right.rows) + " differ in size");
+    }
+    if (!mask.empty() && (mask.type() != CV_8UC1 || mask.size() != left.size())) {
+        throw_input_error("", "match.mask", "expected CV_8UC1 of the image size");
+    }
+    if (p.window < 3 || p.window % 2 == 0) {
+        throw_input_error("", "algo.window",
+                          std::to_string(p.window) + " is not an odd window >= 3");
+    }
+    if (p.min_disparity < 0) {
+        throw_input_error("", "algo.min_disparity",
+                          std::to_string(p.min_disparity) + " is negative; expected >= 0");
+    }
+    if (p.min_disparity > p.max_disparity) {
+        throw_input_error("", "algo.max_disparity",
+                          std::to_string(p.max_disparity) + " is below algo.min_disparity " +
+                              std::to_string(p.min_disparity));
+    }
+    if (p.uniqueness_pct < 0) {
+        throw_input_error("", "algo.uniqueness_pct",
+                          std::to_string(p.uniqueness_pct) + " is negative; expected >= 0");
+    }
+}
+
+inline uint8_t absdiff(uint8_t a, uint8_t b) {
+    return a > b ? a - b : b - a;
+}
+
+// Number of disparities the search at column x may evaluate: those whose window lies inside
+// the other image (min..max clipped); <= 0 means no search at all.
+inline int range_count(int x, int width, int r, const MatchParams& p, MatchReference ref) {
+    const int hi = ref == MatchReference::kLeft ? std::min(p.max_disparity, x - r)
+                                                : std::min(p.max_disparity, width - 1 - r - x);
+    return hi - p.min_disparity + 1;
+}
+
+// The decision shared by the fast path and the reference, so both differ only in how the
+// costs were summed: first minimum, uniqueness test, parabola refinement.
+template <typename T>
+bool choose_disparity(const T* cost, int n, const MatchParams& p, float& disparity,
+                      int32_t& best_cost) {
+    T m = cost[0];
+    for (int k = 1; k < n; ++k)
+        m = std::min(m, cost[k]);
+    int best = 0;
+    while (cost[best] != m)
+        ++best;
+    if (p.uniqueness_pct > 0) {
+        // cost * 100 <= m * (100 + u)  <=>  cost <= floor(m * (100 + u) / 100) for integers.
+        const int64_t limit = static_cast<int64_t>(m) * (100 + p.uniqueness_pct) / 100;
+        bool ambiguous = false;
+        for (int k = 0; k < best - 1; ++k)
+            ambiguous |= static_cast<int64_t>(cost[k]) <= limit;
+        for (int k = best + 2; k < n; ++k)
+            ambiguous |= static_cast<int64_t>(cost[k]) <= limit;
+        if (ambiguous)
+            return false;
+    }
+    disparity = static_cast<float>(p.min_disparity + best);
+    if (p.subpixel && best > 0 && best < n - 1) {
+        disparity += parabola_offset(static_cast<int32_t>(cost[best - 1]), static_cast<int32_t>(m),
+                                     static_cast<int32_t>(cost[best + 1]));
+    }
+    best_cost = static_cast<int32_t>(m);
+    return true;
+}
+
+void init_outputs(const cv::Mat& ref, cv::Mat& disparity, cv::Mat* min_cost) {
+    disparity.create(ref.size(), CV_32FC1);
+    disparity.setTo(kNoDisparity);
+    if (min_cost != nullptr) {
+        min_cost->create(ref.size(), CV_32SC1);
+        min_cost->setTo(-1);
+    }
+}
+
+// Incremental box sums. For each reference column x and disparity index k the column sum over
+// the window's rows is kept in colsum[x * dp + k] and slid down one row at a time (one pixel
+// in, one out); the window sum is then slid along x (one column in, one out). Both inner loops
+// run over k with unit stride, which GCC vectorises at -O3 (16-bit lanes for T = uint16_t).
+// The other image is copied into rows padded to w + max + dp bytes (zero beyond the image,
+// reversed for the left reference) so that the pixel at disparity min + k is always row[o + k]
+// and the loops need no bounds test; sums that touch the padding belong to disparities outside
+// the clipped range and are never read. Unsigned wrap-around is harmless: every sum that is
+// read is a true SAD, which fits in T.
+template <typename T>
+MatchStats match_fast(const cv::Mat& ref, const cv::Mat& other, const cv::Mat& mask,
+                      const MatchParams& p, MatchReference reference, cv::Mat& disparity,
+                      cv::Mat* min_cost, cv::Mat* right = nullptr,
+                      MatchStats* right_stats = nullptr) {
+    MatchStats stats;
+    const int w = ref.cols;
+    const int h = ref.rows;
+    const int r = p.window / 2;
+    if (w < p.window || h < p.window)
+        return stats;
+    const int nd = p.max_disparity - p.min_disparity + 1;
+    const int dp = (nd + 7) / 8 * 8;
+    const int lp = w + p.max_disparity + dp;
+    const bool left_ref = reference == MatchReference::kLeft;
+
+    std::vector<uint8_t> padded(static_cast<size_t>(h) * lp, 0);
+    for (int y = 0; y < h; ++y) {
+        const uint8_t* src = other.ptr<uint8_t>(y);
+        uint8_t* dst = padded.data() + static_cast<size_t>(y) * lp;
+        if (left_ref) {
+            for (int j = 0; j < w; ++j)
+                dst[j] = src[w - 1 - j];
+        } else {
+            std::copy(src, src + w, dst);
+        }
+    }
+    // Offset in a padded row of the other pixel at disparity min for reference column x.
+    auto offset = [&](int x) {
+        return left_ref ? w - 1 - x + p.min_disparity : x + p.min_disparity;
+    };
+
+    std::vector<T> colsum(static_cast<size_t>(w) * dp, 0);
+    std::vector<T> vol(static_cast<size_t>(w) * dp, 0);
+    std::vector<T> gathered(dp, 0);
+    std::vector<uint8_t> wanted(w, 0);
+    for (int row = 0; row < p.window; ++row) {
+        const uint8_t* a = ref.ptr<uint8_t>(row);
+        const uint8_t* prow = padded.data() + static_cast<size_t>(row) * lp;
+        for (int x = 0; x < w; ++x) {
+            const uint8_t av = a[x];
+            const uint8_t* b = prow + offset(x);
+            T* cs = colsum.data() + static_cast<size_t>(x) * dp;
+            for (int k = 0; k < dp; ++k)
+                cs[k] = static_cast<T>(cs[k] + absdiff(av, b[k]));
+        }
+    }
+
+    for (int y = r; y < h - r; ++y) {
+        if (y > r) {
+            const uint8_t* a_in = ref.ptr<uint8_t>(y + r);
+            const uint8_t* a_out = ref.ptr<uint8_t>(y - r - 1);
+            const uint8_t* p_in = padded.data() + static_cast<size_t>(y + r) * lp;
+            const uint8_t* p_out = padded.data() + static_cast<size_t>(y - r - 1) * lp;
+            for (int x = 0; x < w; ++x) {
+                const uint8_t ai = a_in[x];
+                const uint8_t ao = a_out[x];
+                const uint8_t* bi = p_in + offset(x);
+                const uint8_t* bo = p_out + offset(x);
+                T* cs = colsum.data() + static_cast<size_t>(x) * dp;
+                for (int k = 0; k < dp; ++k) {
+                    cs[k] = static_cast<T>(cs[k] + absdiff(ai, bi[k]) - absdiff(ao, bo[k]));
+                }
+            }
+        }
+        // Only the span between the first and the last wanted pixel of the row is swept, or
+        // the whole row when the right map is derived from it.
+        int x0 = r;
+        int x1 = w - 1 - r;
+        const uint8_t* m = mask.empty() ? nullptr : mask.ptr<uint8_t>(y);
+        if (m != nullptr) {
+            while (x0 <= x1 && m[x0] == 0)
+                ++x0;
+            while (x1 >= x0 && m[x1] == 0)
+                --x1;
+            if (x0 > x1)
+                continue;
+        }
+        const int s0 = right != nullptr ? r : x0;
+        const int s1 = right != nullptr ? w - 1 - r : x1;
+        // vol[x * dp + k]: the window SAD at (x, y) and disparity min + k, slid along x.
+        T* v0 = vol.data() + static_cast<size_t>(s0) * dp;
+        std::fill(v0, v0 + dp, T{0});
+        for (int x = s0 - r; x <= s0 + r; ++x) {
+            const T* cs = colsum.data() + static_cast<size_t>(x) * dp;
+            for (int k = 0; k < dp; ++k)
+                v0[k] = static_cast<T>(v0[k] + cs[k]);
+        }
+        float* out = disparity.ptr<float>(y);
+        int32_t* out_cost = min_cost != nullptr ? min_cost->ptr<int32_t>(y) : nullptr;
+        for (int x = s0; x <= s1; ++x) {
+            const T* box_prev = vol.data() + static_cast<size_t>(x - 1) * dp;
+            T* box = vol.data() + static_cast<size_t>(x) * dp;
+            if (x > s0) {
+                const T* cs_in = colsum.data() + static_cast<size_t>(x + r) * dp;
+                const T* cs_out = colsum.data() + static_cast<size_t>(x - r - 1) * dp;
+                for (int k = 0; k < dp; ++k)
+                    box[k] = static_cast<T>(box_prev[k] + cs_in[k] - cs_out[k]);
+            }
+            if (x < x0 || x > x1 || (m != nullptr && m[x] == 0))
+                continue;
+            const int n = range_count(x, w, r, p, reference);
+            if (n <= 0)
+                continue;
+            ++stats.searches;
+            float d = 0;
+            int32_t c = 0;
+            if (choose_disparity(box, n, p, d, c)) {
+                ++stats.matches;
+                out[x] = d;
+                if (out_cost != nullptr)
+                    out_cost[x] = c;
+            }
+        }
+        if (right == nullptr)
+            continue;
+        // Right view from the same sums: SAD_right(xr, d) = SAD_left(xr + d, d), searched only
+        // at the columns the left-right check will read.
+        std::fill(wanted.begin(), wanted.end(), uint8_t{0});
+        for (int x = x0; x <= x1; ++x) {
+            if (out[x] < 0)
+                continue;
+            const int xr = x - static_cast<int>(std::lround(out[x]));
+            if (xr >= 0 && xr < w)
+                wanted[xr] = 1;
+        }
+        float* rout = right->ptr<float>(y);
+        for (int xr = r; xr < w - r; ++xr) {
+            if (wanted[xr] == 0)
+                continue;
+            const int n = range_count(xr, w, r, p, MatchReference::kRight);
+            if (n <= 0)
+                continue;
+            ++right_stats->searches;
+            const T* base = vol.data() + static_cast<size_t>(xr + p.min_disparity) * dp;
+            for (int k = 0; k < n; ++k)
+                gathered[k] = base[static_cast<size_t>(k) * (dp + 1)];
+            float d = 0;
+            int32_t c = 0;
+            if (choose_disparity(gathered.data(), n, p, d, c)) {
+                ++right_stats->matches;
+                rout[xr] = d;
+            }
+        }
+    }
+    return stats;
+}
+
+}  // namespace
+
+float parabola_offset(int32_t c_minus, int32_t c0, int32_t c_plus) {
+    const int64_t denom = static_cast<int64_t>(c_minus) - 2 * static_cast<int64_t>(c0) + c_plus;
+    if (denom <= 0 || c_minus < c0 || c_plus < c0)
+        return 0.0f;
+    return static_cast<float>(static_cast<double>(c_minus - c_plus) / (2.0 * denom));
+}
+
+MatchStats match_sad(const cv::Mat& left, const cv::Mat& right, const cv::Mat& mask,
+                     const MatchParams& params, MatchReference reference, cv::Mat& disparity,
+                     cv::Mat* min_cost) {
+    check_inputs(left, right, mask, params);
+    const cv::Mat& ref = reference == MatchReference::kLeft ? left : right;
+    const cv::Mat& other = reference == MatchReference::kLeft ? right : left;
+    init_outputs(ref, disparity, min_cost);
+    // 16-bit sums hold any W x W SAD of 8-bit pixels up to W = 15 (15 * 15 * 255 = 57375).
+    const int64_t max_sad = static_cast<int64_t>(params.window) * params.window * 255;
+    if (max_sad <= std::numeric_limits<uint16_t>::max()) {
+        return match_fast<uint16_t>(ref, other, mask, params, reference, disparity, min_cost);
+    }
+    return match_fast<uint32_t>(ref, other, mask, params, reference, disparity, min_cost);
+}
+
+MatchStats match_sad_both(const cv::Mat& left, const cv::Mat& right, const cv::Mat& mask,
+                          const MatchParams& params, cv::Mat& left_disparity,
+                          cv::Mat& right_disparity, MatchStats* right_stats) {
+    check_inputs(left, right, mask, params);
+    init_outputs(left, left_disparity, nullptr);
+    init_outputs(right, right_disparity, nullptr);
+    MatchStats local;
+    MatchStats* rs = right_stats != nullptr ? right_stats : &local;
+    *rs = MatchStats{};
+    const int64_t max_sad = static_cast<int64_t>(params.window) * params.window * 255;
+    if (max_sad <= std::numeric_limits<uint16_t>::max()) {
+        return match_fast<uint16_t>(left, right, mask, params, MatchReference::kLeft,
+                                    left_disparity, nullptr, &right_disparity, rs);
+    }
+    return match_fast<uint32_t>(left, right, mask, params, MatchReference::kLeft, left_disparity,
+                                nullptr, &right_disparity, rs);
+}
+
+MatchStats match_sad_reference(const cv::Mat& left, const cv::Mat& right, const cv::Mat& mask,
+                               const MatchParams& params, MatchReference reference,
+                               cv::Mat& disparity, cv::Mat* min_cost) {
+    check_inputs(left, right, mask, params);
+    const bool left_ref = reference == MatchReference::kLeft;
+    const cv::Mat& ref = left_ref ? left : right;
+    const cv::Mat& other = left_ref ? right : left;
+    init_outputs(ref, disparity, min_cost);
+    MatchStats stats;
+    const int w = ref.cols;
+    const int h = ref.rows;
+    const int r = params.window / 2;
+    std::vector<int32_t> costs(params.max_disparity - params.min_disparity + 1);
+    for (int y = r; y < h - r; ++y) {
+        for (int x = r; x < w - r; ++x) {
+            if (!mask.empty() && mask.at<uint8_t>(y, x) == 0)
+                continue;
+            const int n = range_count(x, w, r, params, reference);
+            if (n <= 0)
+                continue;
+            ++stats.searches;
+            for (int k = 0; k < n; ++k) {
+                const int d = params.min_disparity + k;
+                const int xo = left_ref ? x - d : x + d;
+                int32_t sum = 0;
+                for (int dy = -r; dy <= r; ++dy) {
+                    const uint8_t* a = ref.ptr<uint8_t>(y + dy);
+                    const uint8_t* b = other.ptr<uint8_t>(y + dy);
+                    for (int dx = -r; dx <= r; ++dx) {
+                        sum += std::abs(static_cast<int>(a[x + dx]) - b[xo + dx]);
+                    }
+                }
+                costs[k] = sum;
+            }
+            float d = 0;
+            int32_t c = 0;
+            if (choose_disparity(costs.data(), n, params, d, c)) {
+                ++stats.matches;
+                disparity.at<float>(y, x) = d;
+                if (min_cost != nullptr)
+                    min_cost->at<int32_t>(y, x) = c;
+            }
+        }
+    }
+    return stats;
+}
+
+void prefilter_xsobel(const cv::Mat& src, int cap, cv::Mat& dst) {
+    if (src.empty() || src.type() != CV_8UC1) {
+        throw_input_error("", "prefilter", "expected a non-empty CV_8UC1 image");
+    }
+    if (cap < 1 || cap > 127) {
+        throw_input_error("", "algo.prefilter_cap", std::to_string(cap) + " is outside 1..127");
+    }
+    const int w = src.cols;
+    const int h = src.rows;
+    dst.create(src.size(), CV_8UC1);
+    // BORDER_REFLECT_101 index, defined for images at least 2 pixels wide/high.
+    auto reflect = [](int i, int n) {
+        if (n == 1)
+            return 0;
+        if (i < 0)
+            return -i;
+        if (i >= n)
+            return 2 * n - 2 - i;
+        return i;
+    };
+    std::vector<int16_t> gx(w);
+    for (int y = 0; y < h; ++y) {
+        const uint8_t* up = src.ptr<uint8_t>(reflect(y - 1, h));
+        const uint8_t* mid = src.ptr<uint8_t>(y);
+        const uint8_t* dn = src.ptr<uint8_t>(reflect(y + 1, h));
+        auto at = [&](int x) {
+            const int xl = reflect(x - 1, w);
+            const int xr = reflect(x + 1, w);
+            return static_cast<int16_t>((up[xr] - up[xl]) + 2 * (mid[xr] - mid[xl]) +
+                                        (dn[xr] - dn[xl]));
+        };
+        gx[0] = at(0);
+        for (int x = 1; x < w - 1; ++x) {
+            gx[x] = static_cast<int16_t>((up[x + 1] - up[x - 1]) + 2 * (mid[x + 1] - mid[x - 1]) +
+                                         (dn[x + 1] - dn[x - 1]));
+        }
+        if (w > 1)
+            gx[w - 1] = at(w - 1);
+        uint8_t* out = dst.ptr<uint8_t>(y);
+        for (int x = 0; x < w; ++x) {
+            const int v = std::min<int>(std::max<int>(gx[x], -cap), cap) + cap;
+            out[x] = static_cast<uint8_t>(v);
+        }
+    }
+}
+
+}  // namespace dm642

@@ -1,0 +1,210 @@
+#include "kernels/pipeline.h"
+
+#include <chrono>
+#include <string>
+
+#include "kernels/errors.h"
+#include "kernels/features.h"
+#include "kernels/gaussian.h"
+#include "kernels/sobel.h"
+
+namespace dm642 {
+
+namespace {
+
+const char* kAlgoFile = "";  // parameters come from config/--set; the field names them
+
+std::string image_size_text(int width, int height) {
+    return std::to_string(width) + "x" + std::to_string(height);
+}
+
+class StageClock {
+public:
+    explicit StageClock(std::vector<StageTiming>& timing) : timing_(timing) {}
+    // Closes the running stage under name and starts the next one.
+    void lap(const std::string& name) {
+        const auto now = std::chrono::steady_clock::now();
+        timing_.push_back({name, std::chrono::duration<double, std::milli>(now - start_).count()});
+        start_ = now;
+    }
+
+private:
+    std::vector<StageTiming>& timing_;
+    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
+void validate_pipeline_params(const PipelineParams& p, int width, int height) {
+    auto fail = [](const std::string& field, const std::string& what) {
+        throw_input_error(kAlgoFile, field, what);
+    };
+    if (width <= 0 || height <= 0)
+        fail("image", "empty image " + image_size_text(width, height));
+    if (p.gauss_size < 1 || p.gauss_size % 2 == 0) {
+        fail("algo.gauss_size", std::to_string(p.gauss_size) + " is not an odd size >= 1");
+    }
+    if (!(p.gauss_sigma > 0))
+        fail("algo.gauss_sigma", "expected a positive sigma");
+    if (p.window % 2 == 0) {
+        fail("algo.window", std::to_string(p.window) + " is even; expected an odd window");
+    }
+    if (p.window < 3) {
+        fail("algo.window", std::to_string(p.window) + " is below 3; expected an odd window >= 3");
+    }
+    if (p.window > width || p.window > height) {
+        fail("algo.window", std::to_string(p.window) + " is larger than the " +
+                                image_size_text(width, height) + " image");
+    }
+    if (p.min_disparity < 0) {
+        fail("algo.min_disparity", std::to_string(p.min_disparity) + " is negative; expected >= 0");
+    }
+    if (p.min_disparity > p.max_disparity) {
+        fail("algo.min_disparity", std::to_string(p.min_disparity) +
+                                       " is above algo.max_disparity " +
+                                       std::to_string(p.max_disparity));
+    }
+    if (p.max_disparity >= width) {
+        fail("algo.max_disparity", std::to_string(p.max_disparity) +
+                                       " is not below the image width " + std::to_string(width));
+    }
+    if (p.edge_threshold < 0) {
+        fail("algo.edge_threshold",
+             std::to_string(p.edge_threshold) + " is negative; expected >= 0 (0 = default)");
+    }
+    if (p.uniqueness_pct < 0 || p.uniqueness_pct > 1000) {
+        fail("algo.uniqueness_pct", std::to_string(p.uniqueness_pct) + " is outside 0..1000");
+    }
+    if (p.confidence_region < 0) {
+        fail("algo.confidence_region",
+             std::to_string(p.confidence_region) + " is negative; expected >= 0 (0 = default)");
+    }
+    if (!(p.confidence_delta > 0))
+        fail("algo.confidence_delta", "expected a positive delta");
+    if (p.confidence_threshold != p.confidence_threshold) {
+        fail("algo.confidence_threshold", "is not a number");
+    }
+    if (p.prefilter_cap < 0 || p.prefilter_cap > 127) {
+        fail("algo.prefilter_cap", std::to_string(p.prefilter_cap) + " is outside 0..127");
+    }
+}
+
+MatchParams pipeline_match_params(const PipelineParams& params) {
+    MatchParams m;
+    m.window = params.window;
+    m.min_disparity = params.min_disparity;
+    m.max_disparity = params.max_disparity;
+    m.subpixel = params.subpixel;
+    m.uniqueness_pct = params.uniqueness_pct;
+    return m;
+}
+
+ConfidenceParams pipeline_confidence_params(const PipelineParams& params) {
+    ConfidenceParams c;
+    c.region = params.confidence_region > 0 ? params.confidence_region : params.window;
+    c.threshold =
+        params.confidence_threshold > 0 ? params.confidence_threshold : kDefaultConfidenceThreshold;
+    c.delta = params.confidence_delta;
+    return c;
+}
+
+void pipeline_prefilter(const cv::Mat& gaussian, const PipelineParams& params, cv::Mat& dst) {
+    if (params.prefilter_cap == 0) {
+        dst = gaussian.clone();
+    } else {
+        prefilter_xsobel(gaussian, params.prefilter_cap, dst);
+    }
+}
+
+int pipeline_edge_threshold(const cv::Mat& magnitude, const PipelineParams& params) {
+    return params.edge_threshold > 0 ? params.edge_threshold : default_edge_threshold(magnitude);
+}
+
+PipelineResult run_pipeline(const cv::Mat& left, const cv::Mat& right,
+                            const PipelineParams& params) {
+    if (left.empty() || right.empty())
+        throw_input_error("", "image", "empty input image");
+    if (left.type() != CV_8UC1 || right.type() != CV_8UC1) {
+        throw_input_error("", "image", "expected 8-bit single-channel (grey) images");
+    }
+    if (left.size() != right.size()) {
+        throw_input_error("", "image",
+                          "left " + image_size_text(left.cols, left.rows) + " and right " +
+                              image_size_text(right.cols, right.rows) + " differ in size");
+    }
+    validate_pipeline_params(params, left.cols, left.rows);
+
+    PipelineResult result;
+    PipelineWorkload& work = result.workload;
+    work.width = left.cols;
+    work.height = left.rows;
+    work.window = params.window;
+    work.disparities = params.max_disparity - params.min_disparity + 1;
+    StageClock clock(result.timing);
+
+    const GaussianKernel kernel = make_gaussian_kernel(params.gauss_size, params.gauss_sigma);
+    work.gauss_taps = static_cast<int>(kernel.taps.size());
+    cv::Mat right_filtered;
+    gaussian_blur(left, result.left_filtered, kernel);
+    gaussian_blur(right, right_filtered, kernel);
+    clock.lap("gaussian");
+
+    cv::Mat left_match;
+    cv::Mat right_match;
+    pipeline_prefilter(result.left_filtered, params, left_match);
+    pipeline_prefilter(right_filtered, params, right_match);
+    clock.lap("prefilter");
+
+    cv::Mat magnitude;
+    cv::Mat direction;
+    sobel_8dir(result.left_filtered, magnitude, direction);
+    clock.lap("sobel");
+
+    work.feature_pixels =
+        select_features(magnitude, pipeline_edge_threshold(magnitude, params), result.feature_mask);
+    clock.lap("features");
+
+    // One sweep gives both views (match_sad_both); the right map is searched where the check
+    // could read it for the raw left map, a superset of what it reads after the confidence
+    // filter, so the result equals running match_sad(kRight) after the filter.
+    const MatchParams match = pipeline_match_params(params);
+    const cv::Mat search_mask = params.dense ? cv::Mat() : result.feature_mask;
+    cv::Mat right_disparity;
+    MatchStats right_stats;
+    const bool lr = params.lr_max_diff >= 0;
+    const MatchStats left_stats =
+        lr ? match_sad_both(left_match, right_match, search_mask, match, result.raw_disparity,
+                            right_disparity, &right_stats)
+           : match_sad(left_match, right_match, search_mask, match, MatchReference::kLeft,
+                       result.raw_disparity);
+    work.left_searches = left_stats.searches;
+    work.left_matches = left_stats.matches;
+    work.right_searches = right_stats.searches;
+    work.right_matches = right_stats.matches;
+    clock.lap("match");
+
+    if (params.confidence_threshold < 0) {
+        result.after_confidence = result.raw_disparity.clone();
+        work.valid_after_confidence = left_stats.matches;
+    } else {
+        const ConfidenceStats conf =
+            confidence_filter(result.left_filtered, result.raw_disparity,
+                              pipeline_confidence_params(params), result.after_confidence);
+        work.confidence_regions = conf.regions;
+        work.valid_after_confidence = conf.survivors;
+    }
+    clock.lap("confidence");
+
+    if (!lr) {
+        result.disparity = result.after_confidence.clone();
+        work.valid_after_lr = work.valid_after_confidence;
+        return result;
+    }
+    const LeftRightStats lrs = left_right_filter(result.after_confidence, right_disparity,
+                                                 params.lr_max_diff, result.disparity);
+    work.valid_after_lr = lrs.survivors;
+    clock.lap("left_right");
+    return result;
+}
+
+}  // namespace dm642
