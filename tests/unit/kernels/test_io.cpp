@@ -1,0 +1,147 @@
+// Image loading errors a user can act on, and atomic writers (no temporary left behind, nothing
+// half-written at the target path).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <string>
+
+#include "kernels/errors.h"
+#include "kernels/io.h"
+
+namespace dm642 {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kTsukuba = std::string(DM642_TEST_DATA) + "/middlebury2001/tsukuba/";
+
+class IoTest : public ::testing::Test {
+protected:
+    void SetUp() override {
+        dir_ = fs::temp_directory_path() /
+               ("dm642_io_" + std::to_string(::getpid()) + "_" +
+                ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        fs::create_directories(dir_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+    std::string path(const std::string& name) const { return (dir_ / name).string(); }
+    void write_file(const std::string& name, const std::string& bytes) const {
+        std::ofstream(path(name), std::ios::binary) << bytes;
+    }
+    fs::path dir_;
+};
+
+std::string load_error(const std::string& file) {
+    try {
+        load_grey_image(file, "left");
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "<no error>";
+}
+
+TEST_F(IoTest, ColourIsConvertedToGrey) {
+    const cv::Mat grey = load_grey_image(kTsukuba + "imL.png", "left");
+    EXPECT_EQ(grey.type(), CV_8UC1);
+    EXPECT_EQ(grey.size(), cv::Size(384, 288));
+    const cv::Mat reference = cv::imread(kTsukuba + "imL.png", cv::IMREAD_GRAYSCALE);
+    // libpng's own grey conversion rounds differently from cvtColor by at most one level.
+    EXPECT_LE(cv::norm(grey, reference, cv::NORM_INF), 1.0);
+    EXPECT_GT(cv::norm(grey, cv::NORM_L1), 0.0);
+}
+
+TEST_F(IoTest, SixteenBitIsScaledToEight) {
+    cv::Mat sixteen(4, 4, CV_16UC1, cv::Scalar(257 * 200));
+    cv::imwrite(path("s.png"), sixteen);
+    const cv::Mat grey = load_grey_image(path("s.png"), "left");
+    EXPECT_EQ(grey.type(), CV_8UC1);
+    EXPECT_EQ(grey.at<uchar>(2, 2), 200);
+}
+
+TEST_F(IoTest, MissingFile) {
+    const std::string msg = load_error(path("nope.png"));
+    EXPECT_NE(msg.find("nope.png: left: image file does not exist"), std::string::npos) << msg;
+}
+
+TEST_F(IoTest, DirectoryIsNotAnImage) {
+    EXPECT_NE(load_error(dir_.string()).find("not a regular file"), std::string::npos);
+}
+
+TEST_F(IoTest, EmptyFile) {
+    write_file("empty.png", "");
+    EXPECT_NE(load_error(path("empty.png")).find("image file is empty"), std::string::npos);
+}
+
+TEST_F(IoTest, UndecodableFile) {
+    write_file("garbage.png", "this is not an image at all");
+    EXPECT_NE(load_error(path("garbage.png")).find("cannot decode image"), std::string::npos);
+}
+
+TEST_F(IoTest, UnsupportedPixelType) {
+    if (!cv::haveImageWriter(".tiff"))
+        GTEST_SKIP() << "no TIFF codec";
+    cv::Mat f(4, 4, CV_32FC1, cv::Scalar(0.5));
+    ASSERT_TRUE(cv::imwrite(path("f.tiff"), f));
+    EXPECT_NE(load_error(path("f.tiff")).find("unsupported pixel type"), std::string::npos);
+}
+
+TEST_F(IoTest, SizeMismatchNamesBothFiles) {
+    cv::imwrite(path("small.png"), cv::Mat(10, 12, CV_8UC1, cv::Scalar(3)));
+    try {
+        load_stereo_pair(kTsukuba + "imL.png", path("small.png"));
+        FAIL();
+    } catch (const InputError& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(msg.find("small.png: right: image size 12x10 differs from the left image"),
+                  std::string::npos)
+            << msg;
+        EXPECT_NE(msg.find("imL.png (384x288)"), std::string::npos) << msg;
+    }
+}
+
+TEST_F(IoTest, AtomicWritersLeaveOnlyTheFinalFile) {
+    cv::Mat disparity(5, 7, CV_16UC1, cv::Scalar(0));
+    disparity.at<uint16_t>(2, 3) = 40000;
+    write_png_atomic(path("d.png"), disparity);
+    write_json_atomic(path("r.json"), nlohmann::json{{"points", 3}});
+    write_text_atomic(path("t.txt"), "hello\n");
+    int files = 0;
+    for (const auto& entry : fs::directory_iterator(dir_)) {
+        ++files;
+        EXPECT_EQ(entry.path().string().find(".tmp."), std::string::npos) << entry.path();
+    }
+    EXPECT_EQ(files, 3);
+    const cv::Mat back = cv::imread(path("d.png"), cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(back.type(), CV_16UC1);
+    EXPECT_EQ(back.at<uint16_t>(2, 3), 40000);
+    EXPECT_EQ(nlohmann::json::parse(read_text_file(path("r.json")))["points"], 3);
+    EXPECT_EQ(read_text_file(path("t.txt")), "hello\n");
+}
+
+TEST_F(IoTest, UnwritableTargetIsAnInputErrorAndLeavesNothing) {
+    EXPECT_THROW(write_text_atomic(path("no_such_dir/x.json"), "{}"), InputError);
+    EXPECT_FALSE(fs::exists(path("no_such_dir")));
+    // A directory in the way of the final name: rename fails, the temporary is cleaned up.
+    fs::create_directories(path("taken"));
+    fs::create_directories(path("taken/inner"));
+    EXPECT_THROW(write_text_atomic(path("taken"), "{}"), InputError);
+    int files = 0;
+    for (const auto& entry : fs::directory_iterator(dir_)) {
+        (void)entry;
+        ++files;
+    }
+    EXPECT_EQ(files, 1);  // only "taken"
+}
+
+TEST_F(IoTest, MakeDirectories) {
+    make_directories(path("a/b/c"));
+    EXPECT_TRUE(fs::is_directory(path("a/b/c")));
+    write_file("file", "x");
+    EXPECT_THROW(make_directories(path("file/sub")), InputError);
+}
+
+}  // namespace
+}  // namespace dm642
