@@ -224,8 +224,9 @@ LoopCost predict_loop(const LoopDesc& loop, const CostParams& params) {
     c.ii = std::max({c.resource_ii, c.recurrence_ii, 1});
     c.schedule_length = std::max(path_latency(loop.path), params.branch_latency);
     c.stages = static_cast<int>(ceil_div(c.schedule_length, c.ii));
-    const int outer_rb = resource_bound(loop.outer_ops);
-    c.outer_overhead = loop.outer_trips > 1 ? std::max(params.branch_latency, outer_rb) : outer_rb;
+    const int outer_work = std::max(resource_bound(loop.outer_ops), path_latency(loop.outer_path));
+    const bool outer_branch = loop.outer_trips > 1 && !loop.shares_outer;
+    c.outer_overhead = outer_branch ? std::max(params.branch_latency, outer_work) : outer_work;
     const int64_t inner =
         loop.trips > 0 ? loop.trips * c.ii + int64_t{c.stages - 1} * c.ii : int64_t{0};
     c.cycles = loop.outer_trips * (inner + c.outer_overhead);

@@ -8,7 +8,8 @@
 //   II      = max(resource bound, ceil(recurrence latency / distance), 1)
 //   stages  = ceil(max(longest dependence path, branch latency) / II)
 //   loop    = trips * II + (stages - 1) * II               (prologue + epilogue)
-//   outer   = outer_trips * (loop + max(branch latency, outer-op resource bound))
+//   outer   = outer_trips * (loop + max(branch latency, outer-op resource bound, outer path))
+//             (no branch term for a loop that shares the previous loop's outer loop)
 //   setup   = (resource bound of setup ops - 1) + latency of the setup path (its last op waits
 //             for the issue of the others)
 //   kernel  = call overhead + setup + loops + finish chain              (= cpu_cycles)
@@ -49,14 +50,18 @@ struct OpCount {
 
 struct LoopDesc {
     std::string name;
-    int64_t trips = 0;               // iterations of the pipelined loop per execution
-    std::vector<OpCount> body;       // operations issued per iteration
-    std::vector<std::string> path;   // longest dependence path through one iteration
-    int recurrence_latency = 0;      // loop-carried chain latency (0 = none)
-    int recurrence_distance = 1;     // iterations that chain spans
-    int64_t outer_trips = 1;         // executions of this loop (a non-pipelined outer loop)
-    std::vector<OpCount> outer_ops;  // per outer iteration (pointer updates, stores, ...)
-    std::string why;                 // one line: what the description is based on
+    int64_t trips = 0;                    // iterations of the pipelined loop per execution
+    std::vector<OpCount> body;            // operations issued per iteration
+    std::vector<std::string> path;        // longest dependence path through one iteration
+    int recurrence_latency = 0;           // loop-carried chain latency (0 = none)
+    int recurrence_distance = 1;          // iterations that chain spans
+    int64_t outer_trips = 1;              // executions of this loop (a non-pipelined outer loop)
+    std::vector<OpCount> outer_ops;       // per outer iteration (pointer updates, stores, ...)
+    std::vector<std::string> outer_path;  // dependence chain per outer iteration (serial part)
+    // True when this loop runs inside the outer loop of the previous one (same outer_trips), so
+    // the outer branch is charged there only.
+    bool shares_outer = false;
+    std::string why;  // one line: what the description is based on
 };
 
 enum class MemLocation {
