@@ -79,6 +79,22 @@ ParamSchema build_schema() {
     s.add(choice("l2.sdram_cacheable", T::kBool, "true", "", {},
                  "MAR128.. bits for CE0 SDRAM (L2 caches SDRAM)",
                  "dm642-facts.md 2 (S6 MAR128); default on is an assumption"));
+    // --- C64x cycle cost model (docs/models/c64x.md)
+    s.add(num("c64x.call_overhead_cycles", T::kInt, "6", "CPU cycles", 0, 1000,
+              "cycles of a C call and return around each kernel",
+              "IMGLIB 1.03 img_pix_sat.h: 'includes 6 cycles of function call overhead' (S11)"));
+    s.add(num("c64x.branch_cycles", T::kInt, "6", "CPU cycles", 1, 100,
+              "branch latency (outer-loop overhead, minimum pipelined-loop length)",
+              "dm642-facts.md 1: branch 5 delay slots (S7, S21)"));
+    s.add(num("c64x.l2_miss_cycles", T::kInt, "0", "CPU cycles", 0, 100000,
+              "stall of an L2 miss to SDRAM; 0 = derive: (sdram.trcd + sdram.cas_latency + "
+              "128 / (emif.width_bits / 8)) ECLK in CPU cycles + l2.miss_overhead_cycles",
+              "assumption: not found (dm642-facts.md 2); derived from the EMIF line fill"));
+    s.add(choice("c64x.frame_in_l2sram", T::kBool, "false", "", {},
+                 "the ranging kernels' frame buffers live in L2 SRAM (EDMA-paged) instead of "
+                 "SDRAM through the L2 cache",
+                 "assumption: two 360x288 images fit L2 SRAM only with l2.cache_kb=0 "
+                 "(dm642-facts.md 10.6)"));
     // --- Video ports
     s.add(num("vp.fifo_bytes", T::kInt, "5120", "bytes", 256, 1 << 20,
               "capture FIFO per port (Y/Cb/Cr split 2:1:1)", "dm642-facts.md 5 (S12 p.47-48)"));
