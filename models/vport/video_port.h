@@ -125,6 +125,9 @@ public:
     static CaptureSetup capture_setup(const Config& config);
     void apply(const CaptureSetup& setup);
 
+    // The data window's b_transport, callable directly from unit tests.
+    void fifo_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay);
+
     // --- Observers for checkers and traces.
     uint32_t fifo_capacity(VpFifo f) const { return fifos_[idx(f)].capacity; }
     uint32_t fifo_threshold(VpFifo f) const { return fifos_[idx(f)].threshold; }
@@ -195,7 +198,6 @@ private:
     };
     static unsigned idx(VpFifo f) { return static_cast<unsigned>(f); }
 
-    void fifo_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay);
     unsigned int fifo_transport_dbg(tlm::tlm_generic_payload& tx);
     void update();
     void advance(uint64_t cycle);
