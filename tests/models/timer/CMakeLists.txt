@@ -1,0 +1,1 @@
+dm642_add_gtest(model_timer SOURCES timer_bench_test.cpp LIBS dm642_model_timer)

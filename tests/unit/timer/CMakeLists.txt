@@ -1,0 +1,1 @@
+dm642_add_gtest(unit_timer SOURCES timer_registers_test.cpp LIBS dm642_model_timer)
