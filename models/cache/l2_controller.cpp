@@ -69,8 +69,10 @@ L2Controller::L2Controller(sc_core::sc_module_name name, const L2Config& config)
       cpu_(std::string(this->name()) + ".cpu", mhz_to_hz(config.cpu_clock_mhz)),
       sram_("sram", std::max<uint64_t>(config.sram_bytes(), 1), cpu_,
             MemoryTiming{config.hit_cycles, config.hit_cycles, 0}),
+      sram_link_("sram_link"),
       regs_("regs", cpu_, config.cache_kb, config.sdram_cacheable) {
     config_.validate();
+    sram_link_.bind(sram_.in);
     if (config_.cache_kb > 0) {
         cache_ = std::make_unique<CacheTags>(l2_cache_geometry(config_.cache_kb));
         line_buffer_.assign(cache_->geometry().line_bytes, 0);

@@ -103,6 +103,8 @@ private:
     L2Config config_;
     ClockDomain cpu_;
     Memory sram_;
+    // The SRAM is reached by direct calls; the link only keeps its target socket bound.
+    tlm_utils::simple_initiator_socket<L2Controller> sram_link_;
     std::unique_ptr<CacheTags> cache_;
     L2Registers regs_;
     std::vector<uint8_t> line_buffer_;

@@ -157,9 +157,11 @@ Emif::Emif(sc_core::sc_module_name name, const EmifConfig& config)
       eclk_(std::string(this->name()) + ".eclk", mhz_to_hz(config.clock_mhz)),
       sdram_(config.geometry, config.timing),
       storage_("storage", config.geometry.size_bytes, eclk_, MemoryTiming{0, 0, 0}),
+      storage_link_("storage_link"),
       regs_("regs", eclk_, sdram_, config.register_latency_cycles) {
     if (config_.burst_bytes == 0)
         throw std::invalid_argument("emif: burst_bytes must be > 0");
+    storage_link_.bind(storage_.in);
     data.register_b_transport(this, &Emif::transport);
     data.register_transport_dbg(this, &Emif::transport_dbg);
     data.register_get_direct_mem_ptr(this, &Emif::get_direct_mem_ptr);

@@ -12,6 +12,7 @@
 //    service time; it never waits.
 #pragma once
 
+#include <tlm_utils/simple_initiator_socket.h>
 #include <tlm_utils/simple_target_socket.h>
 #include <systemc>
 #include <tlm>
@@ -168,6 +169,9 @@ private:
     ClockDomain eclk_;
     Sdram sdram_;
     Memory storage_;
+    // The storage is reached by direct calls (no second timing layer); this link only
+    // satisfies SystemC's rule that every target socket is bound.
+    tlm_utils::simple_initiator_socket<Emif> storage_link_;
     EmifRegisters regs_;
     std::deque<Pending> pending_;
     bool in_flight_ = false;

@@ -99,13 +99,17 @@ void Sdram::refresh_until(uint64_t& start_cycle) {
         close_all_rows();
     }
     while (next_refresh_cycle_ <= start_cycle) {
-        // A refresh that falls due during a burst waits for the burst to finish.
+        // A refresh that falls due during a burst waits for the burst to finish. Refresh
+        // needs every bank idle, so open rows are closed first (precharge all, tRP).
         const uint64_t begin = std::max(next_refresh_cycle_, busy_until_);
-        busy_until_ = begin + timing_.trc;
+        const bool any_open =
+            std::any_of(open_row_.begin(), open_row_.end(), [](uint32_t r) { return r != 0; });
+        const uint64_t cost = (any_open ? timing_.trp : 0) + timing_.trc;
+        busy_until_ = begin + cost;
         start_cycle = std::max(start_cycle, busy_until_);
         close_all_rows();
         ++stats_.refreshes;
-        stats_.refresh_cycles += timing_.trc;
+        stats_.refresh_cycles += cost;
         next_refresh_cycle_ += p;
     }
 }

@@ -78,13 +78,14 @@ TEST(Sdram, BurstCyclesPredictsAccessWithoutChangingState) {
 TEST(Sdram, RefreshPushesTheNextAccessAndClosesRows) {
     Sdram s = make_sdram(true);
     s.access(0, 0, 8, true);  // opens bank 0 row 0
-    // At the refresh slot 2075 the bus is idle: the refresh occupies 2075..2081.
+    // At the refresh slot 2075 the bus is idle: precharge all (tRP 2) then refresh (tRC 6)
+    // occupy 2075..2083.
     const SdramBurst b = s.access(2075, 0, 8, true);
     EXPECT_EQ(b.refreshes, 1u);
-    EXPECT_EQ(b.start_cycle, 2081u);
+    EXPECT_EQ(b.start_cycle, 2083u);
     EXPECT_EQ(b.row_idle, 1u);  // the refresh precharged the open row
-    EXPECT_EQ(b.end_cycle, 2081u + 2 + 3 + 1);
-    EXPECT_EQ(s.stats().refresh_cycles, 6u);
+    EXPECT_EQ(b.end_cycle, 2083u + 2 + 3 + 1);
+    EXPECT_EQ(s.stats().refresh_cycles, 8u);
 }
 
 TEST(Sdram, RefreshDueDuringABurstWaitsForItsEnd) {
@@ -94,8 +95,8 @@ TEST(Sdram, RefreshDueDuringABurstWaitsForItsEnd) {
     EXPECT_EQ(b.end_cycle, 2091u);
     b = s.access(0, 128, 128, true);
     EXPECT_EQ(b.refreshes, 1u);
-    EXPECT_EQ(b.start_cycle, 2091u + 6);
-    EXPECT_EQ(b.end_cycle, 2097u + 2 + 3 + 16);
+    EXPECT_EQ(b.start_cycle, 2091u + 2 + 6);  // precharge all + refresh after the burst
+    EXPECT_EQ(b.end_cycle, 2099u + 2 + 3 + 16);
 }
 
 TEST(Sdram, LongIdleGapCountsEveryRefreshSlot) {
@@ -103,7 +104,8 @@ TEST(Sdram, LongIdleGapCountsEveryRefreshSlot) {
     const SdramBurst b = s.access(10 * 2075 + 3, 0, 8, true);
     EXPECT_EQ(s.stats().refreshes, 10u);
     EXPECT_EQ(b.refreshes, 10u);
-    EXPECT_EQ(b.start_cycle, 10u * 2075 + 6);  // inside the 10th refresh, pushed to its end
+    // Nothing was open, so no precharge: pushed to the end of the 10th refresh (tRC).
+    EXPECT_EQ(b.start_cycle, 10u * 2075 + 6);
 }
 
 TEST(Sdram, DisabledRefreshNeverStalls) {

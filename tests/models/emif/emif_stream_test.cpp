@@ -1,0 +1,290 @@
+// EMIF benches. The expected times come from the closed-form formula of docs/models/emif.md,
+// computed here from the timing parameters, not from the model's code.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <vector>
+
+#include <tlm_utils/simple_initiator_socket.h>
+
+#include "models/core/memory.h"
+#include "models/core/params.h"
+#include "models/emif/emif.h"
+
+namespace dm642 {
+namespace {
+
+// Runs a body in an SC_THREAD: the test initiator.
+class Runner : public sc_core::sc_module {
+public:
+    SC_HAS_PROCESS(Runner);
+    Runner(sc_core::sc_module_name name, std::function<void()> body)
+        : sc_core::sc_module(name), body_(std::move(body)) {
+        SC_THREAD(run);
+    }
+
+private:
+    void run() { body_(); }
+    std::function<void()> body_;
+};
+
+// The board-side initiators: SystemC requires the EMIF's two target sockets to be bound.
+class BoardPorts : public sc_core::sc_module {
+public:
+    tlm_utils::simple_initiator_socket<BoardPorts> data{"data"};
+    tlm_utils::simple_initiator_socket<BoardPorts> regs{"regs"};
+    BoardPorts(sc_core::sc_module_name name, Emif& emif) : sc_core::sc_module(name) {
+        data.bind(emif.data);
+        regs.bind(emif.registers().in);
+    }
+};
+
+class MemoryPort : public sc_core::sc_module {
+public:
+    tlm_utils::simple_initiator_socket<MemoryPort> out{"out"};
+    MemoryPort(sc_core::sc_module_name name, Memory& mem) : sc_core::sc_module(name) {
+        out.bind(mem.in);
+    }
+};
+
+constexpr uint64_t kMiB = 1 << 20;
+constexpr uint32_t kBurst = 128;
+
+// Closed form of a sequential read of `bytes` in bursts of `burst` from offset 0 with the bus
+// otherwise idle, no refresh: every burst pays CL + burst/width; each row change pays an
+// activation, tRCD for the first row of each bank, tRP + tRCD afterwards.
+uint64_t formula_no_refresh(const EmifConfig& c, uint64_t bytes, uint32_t burst) {
+    const uint64_t bursts = bytes / burst;
+    const uint64_t beats = burst / c.geometry.bus_bytes;
+    const uint64_t rows = bytes / c.geometry.row_bytes();
+    const uint64_t first_rows = std::min<uint64_t>(rows, c.geometry.banks);
+    return bursts * (c.timing.cas_latency + beats) + first_rows * c.timing.trcd +
+           (rows - first_rows) * (c.timing.trp + c.timing.trcd);
+}
+
+// Cost of one refresh to a sequential stream (docs/models/emif.md): precharge all (tRP) and
+// tRC; re-opening the row it closed (tRCD, when it lands mid-row); minus the precharges it
+// saves, since every other bank's next activation now finds the bank idle (and the next
+// bank's too when it lands on a row change).
+double refresh_cost(const EmifConfig& c, uint32_t burst) {
+    const double bpr = static_cast<double>(c.geometry.row_bytes()) / burst;
+    const double banks = c.geometry.banks;
+    return c.timing.trp + c.timing.trc + c.timing.trcd * (bpr - 1) / bpr -
+           c.timing.trp * (banks - 1) - c.timing.trp / bpr;
+}
+
+struct StreamResult {
+    uint64_t end_cycle = 0;
+    sc_core::sc_time end_time;
+    bool data_ok = false;
+};
+
+// Streams `bytes` from SDRAM offset 0 into `dst` as the EDMA does: one burst at a time, the
+// next issued when the previous completes.
+void stream(Emif& emif, Memory& dst, uint64_t bytes, StreamResult& result) {
+    std::vector<uint8_t> buf(kBurst);
+    BurstRequest req;
+    req.master = MasterKind::kEdma;
+    req.priority = 2;
+    req.is_read = true;
+    req.bytes = kBurst;
+    req.data = buf.data();
+    for (uint64_t off = 0; off < bytes; off += kBurst) {
+        req.offset = off;
+        const BurstCompletion c = emif.transfer_burst(req);
+        dst.write(off, buf.data(), kBurst);
+        result.end_cycle = c.end_cycle;
+    }
+    result.end_time = sc_core::sc_time_stamp();
+    result.data_ok = std::equal(dst.data(), dst.data() + bytes, emif.storage().data());
+}
+
+void fill_pattern(Emif& emif, uint64_t bytes) {
+    for (uint64_t i = 0; i < bytes; ++i)
+        emif.storage().data()[i] = static_cast<uint8_t>(i * 13 + (i >> 11));
+}
+
+TEST(EmifStream, OneMegabyteSdramToMemoryMatchesTheFormulaAndRefreshShare) {
+    Config with_refresh;
+    Config without_refresh;
+    without_refresh.set("sdram.refresh_enabled", "false", "test");
+    const EmifConfig cfg_r = EmifConfig::from(with_refresh);
+    const EmifConfig cfg_n = EmifConfig::from(without_refresh);
+    Emif emif_r("emif_r", cfg_r);
+    Emif emif_n("emif_n", cfg_n);
+    BoardPorts ports_r("ports_r", emif_r);
+    BoardPorts ports_n("ports_n", emif_n);
+    const ClockDomain cpu("cpu", 600'000'000);
+    Memory l2_r("l2_r", kMiB, cpu);
+    Memory l2_n("l2_n", kMiB, cpu);
+    MemoryPort l2_r_port("l2_r_port", l2_r);
+    MemoryPort l2_n_port("l2_n_port", l2_n);
+    fill_pattern(emif_r, kMiB);
+    fill_pattern(emif_n, kMiB);
+    StreamResult r, n;
+    Runner run_r("run_r", [&] { stream(emif_r, l2_r, kMiB, r); });
+    Runner run_n("run_n", [&] { stream(emif_n, l2_n, kMiB, n); });
+    sc_core::sc_start();
+
+    EXPECT_TRUE(r.data_ok);
+    EXPECT_TRUE(n.data_ok);
+    // Without refresh the formula is exact: 8192 x 19 + 4 x 2 + 508 x 4 = 157688 cycles.
+    const uint64_t t0 = formula_no_refresh(cfg_n, kMiB, kBurst);
+    EXPECT_EQ(t0, 157688u);
+    EXPECT_EQ(n.end_cycle, t0);
+    EXPECT_EQ(n.end_time, emif_n.clock().time_of_cycle(t0));
+    // With refresh: T = T0 / (1 - c / P), c the cost of one refresh, P the period.
+    const double c = refresh_cost(cfg_r, kBurst);
+    const double period = static_cast<double>(cfg_r.timing.refresh_period_cycles);
+    const double expected = static_cast<double>(t0) / (1.0 - c / period);
+    const double measured = static_cast<double>(r.end_cycle);
+    EXPECT_NEAR(measured, expected, 0.05 * expected);
+    // Simulated time at 133 MHz: about 1.19 ms for 1 MiB (880 MB/s of the 1064 MB/s peak).
+    const double seconds = r.end_time.to_seconds();
+    EXPECT_NEAR(seconds, expected / 133e6, 0.05 * expected / 133e6);
+    RecordProperty("cycles_with_refresh", std::to_string(r.end_cycle));
+    RecordProperty("cycles_formula", std::to_string(expected));
+
+    // The refresh share: one refresh per period, each costing about c.
+    const uint64_t refreshes = emif_r.sdram().stats().refreshes;
+    EXPECT_NEAR(static_cast<double>(refreshes), measured / period, 1.0);
+    const double drop = static_cast<double>(r.end_cycle - n.end_cycle);
+    EXPECT_NEAR(drop, refreshes * c, 0.1 * refreshes * c);
+    EXPECT_NEAR(drop / measured, c / period, 0.1 * c / period);
+    EXPECT_EQ(emif_n.sdram().stats().refreshes, 0u);
+
+    // Statistics: one master, back to back, never queued.
+    const EmifMasterStats& s = emif_n.stats(MasterKind::kEdma);
+    EXPECT_EQ(s.bytes_read, kMiB);
+    EXPECT_EQ(s.bursts, kMiB / kBurst);
+    EXPECT_EQ(s.busy_cycles, t0);
+    EXPECT_EQ(s.latency_max_cycles, 2u + 2u + 3u + 16u);  // a row-conflict burst
+    EXPECT_NEAR(s.mean_latency_cycles(), static_cast<double>(t0) / s.bursts, 1e-9);
+}
+
+// Long low-priority stream, an urgent burst in the middle: the urgent one waits at most for
+// the burst in flight (plus a refresh that falls due), never for the rest of the stream.
+TEST(EmifArbitration, UrgentBurstWaitsAtMostOneLowPriorityBurst) {
+    const EmifConfig cfg = EmifConfig::from(Config{});
+    Emif emif("emif", cfg);
+    BoardPorts ports("ports", emif);
+    BurstCompletion urgent;
+    uint64_t low_end = 0;
+    Runner low("low", [&] {
+        BurstRequest req;
+        req.priority = 3;
+        req.bytes = kBurst;
+        for (uint64_t off = 0; off < 256 * 1024; off += kBurst) {
+            req.offset = off;
+            low_end = emif.transfer_burst(req).end_cycle;
+        }
+    });
+    Runner hi("hi", [&] {
+        sc_core::wait(sc_core::sc_time(100, sc_core::SC_US));
+        BurstRequest req;
+        req.priority = 0;
+        req.channel = 7;
+        req.bytes = kBurst;
+        req.offset = 16 * kMiB;  // another bank and row: a conflict-free but cold access
+        urgent = emif.transfer_burst(req);
+    });
+    sc_core::sc_start();
+    const uint64_t longest_low = cfg.timing.trp + cfg.timing.trcd + cfg.timing.cas_latency + 16;
+    const uint64_t own = cfg.timing.trp + cfg.timing.trcd + cfg.timing.cas_latency + 16;
+    EXPECT_LE(urgent.start_cycle - urgent.arrival_cycle, longest_low + cfg.timing.trc);
+    EXPECT_LE(urgent.end_cycle - urgent.arrival_cycle, longest_low + cfg.timing.trc + own);
+    EXPECT_GT(low_end, urgent.end_cycle);  // the stream really was running around it
+    const EmifMasterStats& s = emif.stats(MasterKind::kEdma);
+    EXPECT_EQ(s.bytes_read, 256u * 1024 + kBurst);
+    EXPECT_GT(emif.utilization(), 0.9);  // back-to-back stream keeps the bus busy
+}
+
+// Two requests pending when the bus frees up: priority order, whatever the call order.
+void contention(EmifArbitration mode, bool& urgent_first) {
+    EmifConfig cfg = EmifConfig::from(Config{});
+    cfg.arbitration = mode;
+    Emif emif("emif", cfg);
+    BoardPorts ports("ports", emif);
+    BurstCompletion lo, hi;
+    Runner blocker("blocker", [&] {
+        BurstRequest req;
+        req.priority = 3;
+        req.bytes = 1024;  // keeps the bus busy while both others arrive
+        emif.transfer_burst(req);
+    });
+    Runner low("low", [&] {
+        sc_core::wait(sc_core::sc_time(10, sc_core::SC_NS));
+        BurstRequest req;
+        req.priority = 3;
+        req.bytes = kBurst;
+        req.offset = 4096;
+        lo = emif.transfer_burst(req);
+    });
+    Runner urgent("urgent", [&] {
+        sc_core::wait(sc_core::sc_time(20, sc_core::SC_NS));
+        BurstRequest req;
+        req.priority = 0;
+        req.bytes = kBurst;
+        req.offset = 8192;
+        hi = emif.transfer_burst(req);
+    });
+    sc_core::sc_start();
+    urgent_first = hi.start_cycle < lo.start_cycle;
+}
+
+TEST(EmifArbitration, PriorityBeatsArrivalOrder) {
+    bool urgent_first = false;
+    contention(EmifArbitration::kPriority, urgent_first);
+    EXPECT_TRUE(urgent_first);
+}
+
+TEST(EmifArbitration, FifoModeServesArrivalOrder) {
+    bool urgent_first = true;
+    contention(EmifArbitration::kFifo, urgent_first);
+    EXPECT_FALSE(urgent_first);
+}
+
+// A CPU access (b_transport) during an EDMA stream queues behind the burst in flight only.
+TEST(EmifArbitration, CpuAccessDuringStreamWaitsForOneBurst) {
+    const EmifConfig cfg = EmifConfig::from(Config{});
+    Emif emif("emif", cfg);
+    BoardPorts ports("ports", emif);
+    sc_core::sc_time cpu_delay;
+    uint64_t arrival = 0;
+    Runner edma("edma", [&] {
+        BurstRequest req;
+        req.bytes = kBurst;
+        for (uint64_t off = 0; off < 64 * 1024; off += kBurst) {
+            req.offset = off;
+            emif.transfer_burst(req);
+        }
+    });
+    Runner cpu("cpu", [&] {
+        sc_core::wait(sc_core::sc_time(20, sc_core::SC_US));
+        uint64_t word = 0;
+        tlm::tlm_generic_payload tx;
+        tx.set_command(tlm::TLM_READ_COMMAND);
+        tx.set_address(8 * kMiB);
+        tx.set_data_ptr(reinterpret_cast<unsigned char*>(&word));
+        tx.set_data_length(8);
+        tx.set_streaming_width(8);
+        arrival = emif.clock().next_cycle_at_or_after(sc_core::sc_time_stamp());
+        cpu_delay = sc_core::SC_ZERO_TIME;
+        ports.data->b_transport(tx, cpu_delay);
+        EXPECT_TRUE(tx.is_response_ok());
+    });
+    sc_core::sc_start();
+    const uint64_t waited =
+        emif.clock().next_cycle_at_or_after(emif.clock().time_of_cycle(arrival) + cpu_delay) -
+        arrival;
+    const uint64_t own = cfg.timing.trp + cfg.timing.trcd + cfg.timing.cas_latency + 1;
+    const uint64_t longest_burst = cfg.timing.trp + cfg.timing.trcd + cfg.timing.cas_latency + 16;
+    EXPECT_LE(waited, own + longest_burst + cfg.timing.trc);
+    EXPECT_GE(waited, cfg.timing.trcd + cfg.timing.cas_latency + 1u);
+    EXPECT_EQ(emif.stats(MasterKind::kCpu).bytes_read, 8u);
+    EXPECT_EQ(emif.stats(MasterKind::kEdma).bytes_read, 64u * 1024);
+}
+
+}  // namespace
+}  // namespace dm642
