@@ -18,21 +18,26 @@ void check_magnitude(const cv::Mat& magnitude, const char* who) {
 
 }  // namespace
 
-int64_t select_features(const cv::Mat& magnitude, int threshold, cv::Mat& mask) {
-    check_magnitude(magnitude, "select_features");
+int64_t select_features(const cv::Mat& magnitude_in, int threshold, cv::Mat& mask) {
+    check_magnitude(magnitude_in, "select_features");
+    // A local header keeps the input alive even when mask is the same cv::Mat as magnitude.
+    const cv::Mat magnitude = magnitude_in;
     const int w = magnitude.cols;
     const int h = magnitude.rows;
     if (threshold > 65535) {
         mask = cv::Mat::zeros(h, w, CV_8UC1);
         return 0;
     }
-    cv::Mat out(h, w, CV_8UC1);
+    // Reusing mask's buffer spares fresh pages on every frame; never reuse the input's.
+    if (mask.datastart != nullptr && mask.datastart == magnitude.datastart)
+        mask.release();
+    mask.create(h, w, CV_8UC1);
     int64_t count = 0;
     // Every 16-bit value passes a threshold <= 0, so clamping keeps the compare in 16 bits.
     const uint16_t t = static_cast<uint16_t>(std::max(threshold, 0));
     for (int y = 0; y < h; ++y) {
         const uint16_t* m = magnitude.ptr<uint16_t>(y);
-        uint8_t* o = out.ptr<uint8_t>(y);
+        uint8_t* o = mask.ptr<uint8_t>(y);
         int row_count = 0;
         for (int x = 0; x < w; ++x) {
             const uint8_t on = static_cast<uint8_t>(m[x] >= t);
@@ -41,7 +46,6 @@ int64_t select_features(const cv::Mat& magnitude, int threshold, cv::Mat& mask) 
         }
         count += row_count;
     }
-    mask = out;
     return count;
 }
 

@@ -5,6 +5,7 @@
 // element-wise array expression that GCC vectorises with SSE2.
 #include "kernels/gaussian.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -75,11 +76,42 @@ void check_kernel(const GaussianKernel& k) {
 
 }  // namespace
 
-void gaussian_blur(const cv::Mat& src, cv::Mat& dst, const GaussianKernel& kernel) {
-    if (src.empty() || src.type() != CV_8UC1) {
+namespace {
+
+// Horizontal pass of one row: t = sum of taps x pixels, unrounded Q(shift) in 16 bits.
+void horizontal_row(const uint8_t* s, int w, const std::vector<uint16_t>& taps,
+                    std::vector<uint8_t>& pad, uint16_t* t) {
+    const int r = static_cast<int>(taps.size()) - 1;
+    std::copy(s, s + w, pad.begin() + r);
+    for (int i = 1; i <= r; ++i) {
+        pad[r - i] = s[reflect_101(-i, w)];
+        pad[r + w - 1 + i] = s[reflect_101(w - 1 + i, w)];
+    }
+    const uint8_t* c = pad.data() + r;
+    const uint16_t t0 = taps[0];
+    for (int x = 0; x < w; ++x)
+        t[x] = static_cast<uint16_t>(t0 * c[x]);
+    // A symmetric pair first adds its two pixels (<= 510) and multiplies once; no partial sum
+    // can exceed the final one, 255 << shift <= 65280.
+    for (int k = 1; k <= r; ++k) {
+        const uint16_t tk = taps[k];
+        const uint8_t* lo = c - k;
+        const uint8_t* hi = c + k;
+        for (int x = 0; x < w; ++x) {
+            t[x] = static_cast<uint16_t>(t[x] + tk * static_cast<uint16_t>(lo[x] + hi[x]));
+        }
+    }
+}
+
+}  // namespace
+
+void gaussian_blur(const cv::Mat& src_in, cv::Mat& dst, const GaussianKernel& kernel) {
+    if (src_in.empty() || src_in.type() != CV_8UC1) {
         throw std::invalid_argument("gaussian_blur: src must be a non-empty CV_8UC1 image");
     }
     check_kernel(kernel);
+    // A local header keeps the source alive when dst is the same cv::Mat and gets reallocated.
+    const cv::Mat src = src_in;
     const int w = src.cols;
     const int h = src.rows;
     const int r = static_cast<int>(kernel.taps.size()) / 2;
@@ -88,43 +120,28 @@ void gaussian_blur(const cv::Mat& src, cv::Mat& dst, const GaussianKernel& kerne
     for (int k = 0; k <= r; ++k)
         taps[k] = static_cast<uint16_t>(kernel.taps[r + k]);
 
-    // Horizontal pass over the whole image first: the vertical pass then reads only tmp, which
-    // is what makes dst == src safe.
-    cv::Mat tmp(h, w, CV_16UC1);
+    // The horizontal results live in a ring of 2r+1 rows (what a DSP keeps in on-chip memory):
+    // output row y needs exactly the rows y-r..y+r, reflected into the image, and every
+    // reflected index lies in that same window, so distinct rows never share a slot. Source
+    // row j is consumed before output row j - r is written, which is what makes dst == src
+    // (in place) safe.
+    const int ring = 2 * r + 1;
+    std::vector<uint16_t> tmp(static_cast<size_t>(ring) * w);
     std::vector<uint8_t> pad(w + 2 * r);
-    for (int y = 0; y < h; ++y) {
-        const uint8_t* s = src.ptr<uint8_t>(y);
-        for (int x = 0; x < w; ++x)
-            pad[r + x] = s[x];
-        for (int i = 1; i <= r; ++i) {
-            pad[r - i] = s[reflect_101(-i, w)];
-            pad[r + w - 1 + i] = s[reflect_101(w - 1 + i, w)];
-        }
-        uint16_t* t = tmp.ptr<uint16_t>(y);
-        const uint8_t* c = pad.data() + r;
-        const uint16_t t0 = taps[0];
-        for (int x = 0; x < w; ++x)
-            t[x] = static_cast<uint16_t>(t0 * c[x]);
-        // A symmetric pair first adds its two pixels (<= 510) and multiplies once; no partial
-        // sum can exceed the final one, 255 << shift <= 65280.
-        for (int k = 1; k <= r; ++k) {
-            const uint16_t tk = taps[k];
-            const uint8_t* lo = c - k;
-            const uint8_t* hi = c + k;
-            for (int x = 0; x < w; ++x) {
-                t[x] = static_cast<uint16_t>(t[x] + tk * static_cast<uint16_t>(lo[x] + hi[x]));
-            }
-        }
-    }
+    auto slot = [&](int row) { return tmp.data() + static_cast<size_t>(row % ring) * w; };
 
     dst.create(h, w, CV_8UC1);
     const int out_shift = 2 * kernel.shift;
     const uint32_t half = out_shift > 0 ? (uint32_t{1} << (out_shift - 1)) : 0;
     std::vector<uint32_t> acc(w);
-    std::vector<const uint16_t*> rows(2 * r + 1);
+    std::vector<const uint16_t*> rows(ring);
+    int done = 0;  // horizontal rows computed so far
     for (int y = 0; y < h; ++y) {
+        for (; done <= std::min(y + r, h - 1); ++done) {
+            horizontal_row(src.ptr<uint8_t>(done), w, taps, pad, slot(done));
+        }
         for (int i = -r; i <= r; ++i)
-            rows[r + i] = tmp.ptr<uint16_t>(reflect_101(y + i, h));
+            rows[r + i] = slot(reflect_101(y + i, h));
         const uint16_t* c = rows[r];
         const uint32_t t0 = taps[0];
         uint32_t* a = acc.data();

@@ -22,6 +22,7 @@ void check_src(const cv::Mat& src, const char* who) {
 // w + 2 samples long: line[0] is column -1.
 class PaddedRows {
 public:
+    // src must outlive this object.
     explicit PaddedRows(const cv::Mat& src) : src_(src), w_(src.cols), buf_(3 * (w_ + 2)) {}
 
     // Padded line for source row y (already reflected into range).
@@ -48,24 +49,34 @@ private:
     std::vector<uint8_t> buf_;
 };
 
+// Reuses out's buffer when it has the right size and type, so repeated calls do not pay for
+// fresh pages; but never src's buffer, which is still being read (the caller's src header is
+// held in a local copy, so even out being the very same cv::Mat as src is safe).
+void prepare_output(cv::Mat& out, const cv::Mat& src, int type) {
+    if (out.datastart != nullptr && out.datastart == src.datastart)
+        out.release();
+    out.create(src.rows, src.cols, type);
+}
+
 }  // namespace
 
-void sobel_classic(const cv::Mat& src, cv::Mat& gx, cv::Mat& gy) {
-    check_src(src, "sobel_classic");
+void sobel_classic(const cv::Mat& src_in, cv::Mat& gx, cv::Mat& gy) {
+    check_src(src_in, "sobel_classic");
+    if (&gx == &gy)
+        throw std::invalid_argument("sobel_classic: gx and gy must be distinct");
+    const cv::Mat src = src_in;
     const int w = src.cols;
     const int h = src.rows;
-    // Outputs are allocated fresh so that gx or gy aliasing src cannot corrupt the input
-    // while it is still being read.
-    cv::Mat ox(h, w, CV_16SC1);
-    cv::Mat oy(h, w, CV_16SC1);
+    prepare_output(gx, src, CV_16SC1);
+    prepare_output(gy, src, CV_16SC1);
     PaddedRows rows(src);
     for (int y = 0; y < h; ++y) {
         rows.load(y);
         const uint8_t* up = rows.line(0);
         const uint8_t* mid = rows.line(1);
         const uint8_t* dn = rows.line(2);
-        int16_t* px = ox.ptr<int16_t>(y);
-        int16_t* py = oy.ptr<int16_t>(y);
+        int16_t* px = gx.ptr<int16_t>(y);
+        int16_t* py = gy.ptr<int16_t>(y);
         for (int x = 0; x < w; ++x) {
             const int16_t a = up[x], b = up[x + 1], c = up[x + 2];
             const int16_t d = mid[x], f = mid[x + 2];
@@ -74,8 +85,6 @@ void sobel_classic(const cv::Mat& src, cv::Mat& gx, cv::Mat& gy) {
             py[x] = static_cast<int16_t>((g + 2 * hh + i) - (a + 2 * b + c));
         }
     }
-    gx = ox;
-    gy = oy;
 }
 
 const std::array<DirectionalMask, 8>& directional_masks() {
@@ -97,20 +106,24 @@ const std::array<DirectionalMask, 8>& directional_masks() {
     return masks;
 }
 
-void sobel_8dir(const cv::Mat& src, cv::Mat& magnitude, cv::Mat& direction) {
-    check_src(src, "sobel_8dir");
+void sobel_8dir(const cv::Mat& src_in, cv::Mat& magnitude, cv::Mat& direction) {
+    check_src(src_in, "sobel_8dir");
+    if (&magnitude == &direction) {
+        throw std::invalid_argument("sobel_8dir: magnitude and direction must be distinct");
+    }
+    const cv::Mat src = src_in;
     const int w = src.cols;
     const int h = src.rows;
-    cv::Mat mag(h, w, CV_16UC1);
-    cv::Mat dir(h, w, CV_8UC1);
+    prepare_output(magnitude, src, CV_16UC1);
+    prepare_output(direction, src, CV_8UC1);
     PaddedRows rows(src);
     for (int y = 0; y < h; ++y) {
         rows.load(y);
         const uint8_t* up = rows.line(0);
         const uint8_t* mid = rows.line(1);
         const uint8_t* dn = rows.line(2);
-        uint16_t* pm = mag.ptr<uint16_t>(y);
-        uint8_t* pd = dir.ptr<uint8_t>(y);
+        uint16_t* pm = magnitude.ptr<uint16_t>(y);
+        uint8_t* pd = direction.ptr<uint8_t>(y);
         for (int x = 0; x < w; ++x) {
             // Neighbourhood  a b c / d . f / g h i. With u = f - d, v = b - h, p = c - g,
             // q = a - i the four independent responses (masks 0..3) share these differences;
@@ -145,8 +158,6 @@ void sobel_8dir(const cv::Mat& src, cv::Mat& magnitude, cv::Mat& direction) {
             pd[x] = k;
         }
     }
-    magnitude = mag;
-    direction = dir;
 }
 
 }  // namespace dm642
