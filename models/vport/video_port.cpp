@@ -28,7 +28,11 @@ VideoPort::VideoPort(sc_core::sc_module_name name, const ClockDomain& bus_clock,
         add_register(*r);
     }
     // Status bits are write-1-to-clear (S12 p.57).
-    vpis.on_write([](uint32_t written, uint32_t old) { return old & ~written; });
+    vpis.on_write([this](uint32_t written, uint32_t old) {
+        vpis.set(old & ~written);
+        reschedule();  // a cleared COVRA must be raised again at the next drop
+        return old & ~written;
+    });
     vcastat.on_write(
         [](uint32_t written, uint32_t old) { return old & ~(written & kStatusClearable); });
     vcactl.on_write([this](uint32_t written, uint32_t) {
@@ -201,14 +205,21 @@ void VideoPort::reschedule() {
         if (c && (!best || *c < *best))
             best = c;
     };
+    const bool covr_pending = (vpis.value() & vp::kCovra) != 0;
     for (const Fifo& f : fifos_) {
-        consider(arrival_of_pending(f, f.capacity - f.data.size()));  // first overflow
+        const uint64_t space = f.capacity - f.data.size();
+        // Wake at the first byte that will not fit, to raise COVRA on time. While COVRA is
+        // still set, later drops change no state that is visible before the next read or
+        // line, and are counted then (waking per dropped byte would cost an event per byte).
+        if (!covr_pending)
+            consider(arrival_of_pending(f, space));
         if (f.threshold != 0 && !f.awaiting_service) {
             const uint64_t target = (f.events_issued + 1) * f.threshold;
-            if (f.accepted >= target)
+            if (f.accepted >= target) {
                 consider(now_cycle_);
-            else
+            } else if (target - f.accepted <= space) {  // else only a read can complete it
                 consider(arrival_of_pending(f, target - f.accepted - 1));
+            }
         }
     }
     update_event_.cancel();
