@@ -680,6 +680,49 @@ const EdmaQueueStats& Edma::queue_stats(unsigned queue) const {
     return queue_stats_.at(queue);
 }
 
+nlohmann::json Edma::stats_json() const {
+    auto us = [](const sc_time& t) { return t.to_seconds() * 1e6; };
+    nlohmann::json channels = nlohmann::json::object();
+    for (unsigned ch = 0; ch <= kEdmaChannels; ++ch) {
+        const EdmaChannelStats& s = channel_stats_[ch];
+        if (s.events == 0 && s.requests == 0)
+            continue;
+        const double n = s.requests == 0 ? 1.0 : static_cast<double>(s.requests);
+        channels[ch == kQdmaChannel ? std::string("qdma") : std::to_string(ch)] = {
+            {"events", s.events},
+            {"missed_events", s.missed_events},
+            {"chained_events", s.chained_events},
+            {"null_events", s.null_events},
+            {"link_errors", s.link_errors},
+            {"requests", s.requests},
+            {"bursts", s.bursts},
+            {"bytes", s.bytes},
+            {"completions", s.completions},
+            {"bus_errors", s.bus_errors},
+            {"start_latency_us_mean", us(s.total_start_latency) / n},
+            {"start_latency_us_max", us(s.max_start_latency)},
+            {"end_latency_us_mean", us(s.total_end_latency) / n},
+            {"end_latency_us_max", us(s.max_end_latency)},
+        };
+    }
+    nlohmann::json queues = nlohmann::json::array();
+    for (unsigned q = 0; q < kEdmaQueues; ++q) {
+        const EdmaQueueStats& s = queue_stats_[q];
+        queues.push_back({{"name", edma_priority_name(q)},
+                          {"requests", s.requests},
+                          {"bursts", s.bursts},
+                          {"bytes", s.bytes},
+                          {"max_length", s.max_length},
+                          {"blocked", s.blocked},
+                          {"busy_us", us(s.busy)},
+                          {"max_wait_us", us(s.max_wait)}});
+    }
+    return {{"channels", channels},
+            {"queues", queues},
+            {"unknown_events", unknown_events_},
+            {"interrupts", irq.pulses()}};
+}
+
 size_t Edma::queue_length(unsigned queue) const {
     return queues_.at(queue).size();
 }

@@ -26,6 +26,7 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "models/core/clock.h"
@@ -193,6 +194,9 @@ public:
     unsigned queue_capacity(unsigned queue) const;
     uint64_t unknown_events() const { return unknown_events_; }
     uint64_t interrupts() const { return irq.pulses(); }
+    // For report.json: {"channels": {"<n>"|"qdma": {...}} for channels that saw any event,
+    // "queues": [{"name": "urgent", ...} x4], "unknown_events", "interrupts"}; times in us.
+    nlohmann::json stats_json() const;
 
     void set_tr_observer(std::function<void(const EdmaTrRecord&)> observer) {
         observer_ = std::move(observer);

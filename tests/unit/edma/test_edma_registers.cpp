@@ -323,3 +323,17 @@ TEST(EdmaConfigTest, ReadsThePlatformParameters) {
     EXPECT_EQ(c.tr_latency_cycles, 4u);
     EXPECT_TRUE(c.enabled);
 }
+
+TEST_F(EdmaRegs, StatsJsonListsActiveChannelsAndAllQueues) {
+    edma.set_param(5, frame_param(2, 0x1000, 0x2000, 64));
+    edma.on_event(5);
+    edma.on_event(5);
+    const nlohmann::json j = edma.stats_json();
+    ASSERT_TRUE(j["channels"].contains("5"));
+    EXPECT_FALSE(j["channels"].contains("6"));
+    EXPECT_EQ(j["channels"]["5"]["events"], 2);
+    EXPECT_EQ(j["channels"]["5"]["missed_events"], 1);
+    ASSERT_EQ(j["queues"].size(), 4u);
+    EXPECT_EQ(j["queues"][0]["name"], "urgent");
+    EXPECT_EQ(j["queues"][3]["name"], "low");
+}
