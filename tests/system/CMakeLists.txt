@@ -1,0 +1,23 @@
+# System tests: the dm642tb binary run end to end, outputs checked against golden expectations.
+# One entry per scenario folder below; each adds its own executable(s). Drivers get the binary
+# via DM642TB_BINARY (a generator expression, so it is always the binary of this build) and a
+# scratch directory inside the build tree via DM642_SYSTEM_OUT.
+#
+# dm642_add_system_test(NAME SOURCES a.cpp ... [LIBS lib...] [TIMEOUT s])
+function(dm642_add_system_test name)
+    cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+    if(NOT ARG_TIMEOUT)
+        set(ARG_TIMEOUT 120)
+    endif()
+    dm642_add_gtest(${name} SOURCES ${ARG_SOURCES} LIBS ${ARG_LIBS} TIMEOUT ${ARG_TIMEOUT})
+    add_dependencies(${name} dm642tb)
+    target_compile_definitions(${name} PRIVATE
+        DM642TB_BINARY="$<TARGET_FILE:dm642tb>"
+        DM642_SYSTEM_OUT="${CMAKE_CURRENT_BINARY_DIR}/${name}_out")
+endfunction()
+
+# --- scenario list (add new ones below) -----------------------------------------------------
+# range/: `dm642tb range` on Middlebury tsukuba (vs ground truth), on a rendered plane with a
+# Middlebury-style calib.txt (distance vs truth), bad inputs (exit 2); `dm642tb calibrate` on
+# the OpenCV chessboard pairs.
+dm642_add_system_test(system_range SOURCES range/test_range_cli.cpp LIBS dm642_kernels)
