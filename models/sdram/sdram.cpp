@@ -31,6 +31,23 @@ SdramTiming sdram_timing_from(const Config& config) {
     return t;
 }
 
+double sequential_transfer_cycles(const SdramGeometry& g, const SdramTiming& t, uint64_t bytes,
+                                  uint32_t burst_bytes, bool is_read) {
+    if (bytes == 0 || burst_bytes == 0)
+        return 0.0;
+    const double bursts = std::ceil(static_cast<double>(bytes) / burst_bytes);
+    const double beats = std::ceil(static_cast<double>(burst_bytes) / g.bus_bytes);
+    const double rows = std::ceil(static_cast<double>(bytes) / g.row_bytes());
+    const double first = std::min<double>(rows, g.banks);
+    const double cas = is_read ? t.cas_latency : 0;
+    const double t0 = bursts * (cas + beats) + first * t.trcd + (rows - first) * (t.trp + t.trcd);
+    if (!t.refresh_enabled)
+        return t0;
+    const double b = static_cast<double>(g.row_bytes()) / burst_bytes;
+    const double c = t.trp + t.trc + t.trcd * (b - 1) / b - t.trp * (g.banks - 1.0) - t.trp / b;
+    return t0 / (1.0 - c / static_cast<double>(t.refresh_period_cycles));
+}
+
 Sdram::Sdram(SdramGeometry geometry, SdramTiming timing)
     : geometry_(geometry), timing_(timing), next_refresh_cycle_(timing.refresh_period_cycles) {
     if (geometry_.banks == 0 || geometry_.bus_bytes == 0 || geometry_.bus_bytes > 8 ||

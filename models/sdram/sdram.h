@@ -35,6 +35,12 @@ struct SdramTiming {
 SdramGeometry sdram_geometry_from(const Config& config);
 SdramTiming sdram_timing_from(const Config& config);
 
+// Closed form of docs/models/sdram.md: ECLK cycles to stream `bytes` from a row-aligned
+// offset in bursts of `burst_bytes` (dividing the row size) with the bus otherwise idle,
+// refresh included when enabled. For the cost model's L2-miss and EDMA time estimates.
+double sequential_transfer_cycles(const SdramGeometry& g, const SdramTiming& t, uint64_t bytes,
+                                  uint32_t burst_bytes, bool is_read);
+
 struct SdramAddress {
     uint32_t bank = 0;
     uint32_t row = 0;

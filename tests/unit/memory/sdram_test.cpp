@@ -121,6 +121,23 @@ TEST(Sdram, OutOfRangeBurstThrows) {
     EXPECT_THROW(s.access(0, 0, 0, true), std::out_of_range);
 }
 
+TEST(Sdram, SequentialFormulaMatchesBurstByBurstAccess) {
+    // The closed form against the device driven burst by burst (1 MiB, 128-byte bursts).
+    for (const bool refresh : {false, true}) {
+        Sdram s = make_sdram(refresh);
+        uint64_t end = 0;
+        for (uint64_t off = 0; off < (1u << 20); off += 128)
+            end = s.access(0, off, 128, true).end_cycle;
+        const double f = sequential_transfer_cycles(s.geometry(), s.timing(), 1u << 20, 128, true);
+        if (!refresh) {
+            EXPECT_EQ(end, 157688u);  // 8192 x (3 + 16) + 4 x 2 + 508 x (2 + 2)
+            EXPECT_DOUBLE_EQ(f, 157688.0);
+        } else {
+            EXPECT_NEAR(static_cast<double>(end), f, 0.001 * f);
+        }
+    }
+}
+
 TEST(Sdram, ConfigDefaultsMatchTheBoardSetup) {
     const Config config;
     const SdramTiming t = sdram_timing_from(config);
