@@ -4,7 +4,13 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "kernels/errors.h"
 #include "kernels/pipeline.h"
@@ -48,8 +54,9 @@ void check_inputs(const cv::Mat& left, const cv::Mat& right, const cv::Mat& mask
     }
 }
 
+// max - min compiles to pmaxub / pminub / psubb on 16 lanes.
 inline uint8_t absdiff(uint8_t a, uint8_t b) {
-    return a > b ? a - b : b - a;
+    return static_cast<uint8_t>(std::max(a, b) - std::min(a, b));
 }
 
 // Number of disparities the search at column x may evaluate: those whose window lies inside
@@ -72,14 +79,18 @@ bool choose_disparity(const T* cost, int n, const MatchParams& p, float& dispari
     while (cost[best] != m)
         ++best;
     if (p.uniqueness_pct > 0) {
-        // cost * 100 <= m * (100 + u)  <=>  cost <= floor(m * (100 + u) / 100) for integers.
+        // cost * 100 <= m * (100 + u)  <=>  cost <= floor(m * (100 + u) / 100) for integers;
+        // clamped to T (every cost is <= max T) so the count below runs in T-wide lanes.
         const int64_t limit = static_cast<int64_t>(m) * (100 + p.uniqueness_pct) / 100;
-        bool ambiguous = false;
-        for (int k = 0; k < best - 1; ++k)
-            ambiguous |= static_cast<int64_t>(cost[k]) <= limit;
-        for (int k = best + 2; k < n; ++k)
-            ambiguous |= static_cast<int64_t>(cost[k]) <= limit;
-        if (ambiguous)
+        const T lim = static_cast<T>(
+            std::min<int64_t>(limit, static_cast<int64_t>(std::numeric_limits<T>::max())));
+        int close = 0;
+        for (int k = 0; k < n; ++k)
+            close += cost[k] <= lim ? 1 : 0;
+        // best itself and its two neighbours may be close; anything else is a rival minimum.
+        for (int k = std::max(0, best - 1); k <= std::min(n - 1, best + 1); ++k)
+            close -= cost[k] <= lim ? 1 : 0;
+        if (close > 0)
             return false;
     }
     disparity = static_cast<float>(p.min_disparity + best);
@@ -89,6 +100,80 @@ bool choose_disparity(const T* cost, int n, const MatchParams& p, float& dispari
     }
     best_cost = static_cast<int32_t>(m);
     return true;
+}
+
+#if defined(__SSE2__)
+// choose_disparity for 16-bit signed sums, with SSE2 (pminsw has no unsigned 16-bit form in
+// SSE2, hence the signed path when the sums fit in 15 bits). cost holds a multiple of 8
+// entries; lanes >= n are masked out. Same decisions as the generic template, which the tests
+// check against the brute-force reference.
+bool choose_disparity_sse2(const int16_t* cost, int n, const MatchParams& p, float& disparity,
+                           int32_t& best_cost) {
+    const int nv = (n + 7) / 8;
+    const int last = nv - 1;
+    // Lanes of the last vector at or beyond n read padding: force them to the largest value.
+    const __m128i lane = _mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7);
+    const __m128i tail_valid =
+        _mm_cmpgt_epi16(_mm_set1_epi16(static_cast<int16_t>(n - 8 * last)), lane);
+    const __m128i big = _mm_set1_epi16(std::numeric_limits<int16_t>::max());
+    auto load = [&](int j) {
+        const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(cost + 8 * j));
+        if (j != last)
+            return v;
+        return _mm_or_si128(_mm_and_si128(tail_valid, v), _mm_andnot_si128(tail_valid, big));
+    };
+    __m128i mn = load(last);
+    for (int j = 0; j < last; ++j)
+        mn = _mm_min_epi16(mn, load(j));
+    mn = _mm_min_epi16(mn, _mm_shuffle_epi32(mn, _MM_SHUFFLE(1, 0, 3, 2)));
+    mn = _mm_min_epi16(mn, _mm_shuffle_epi32(mn, _MM_SHUFFLE(2, 3, 0, 1)));
+    mn = _mm_min_epi16(mn, _mm_shufflelo_epi16(_mm_shufflehi_epi16(mn, 0xB1), 0xB1));
+    const int16_t m = static_cast<int16_t>(_mm_cvtsi128_si32(mn));
+    int best = 0;
+    for (int j = 0; j < nv; ++j) {
+        // A padding lane equals m only if m == max; then it comes after the real one.
+        const int bits = _mm_movemask_epi8(_mm_cmpeq_epi16(load(j), mn));
+        if (bits != 0) {
+            best = 8 * j + __builtin_ctz(static_cast<unsigned>(bits)) / 2;
+            break;
+        }
+    }
+    if (p.uniqueness_pct > 0) {
+        const int64_t limit = static_cast<int64_t>(m) * (100 + p.uniqueness_pct) / 100;
+        const int16_t lim = static_cast<int16_t>(std::min<int64_t>(limit, 32767));
+        const __m128i limv = _mm_set1_epi16(lim);
+        for (int j = 0; j < nv; ++j) {
+            __m128i le = _mm_cmpgt_epi16(
+                _mm_loadu_si128(reinterpret_cast<const __m128i*>(cost + 8 * j)), limv);
+            le = _mm_andnot_si128(le, j == last ? tail_valid : _mm_set1_epi16(-1));
+            unsigned bits = static_cast<unsigned>(_mm_movemask_epi8(le));
+            // best - 1 .. best + 1 may be close to the minimum: two mask bits per lane.
+            for (int k = best - 1; k <= best + 1; ++k) {
+                if (k >= 8 * j && k < 8 * j + 8)
+                    bits &= ~(3u << (2 * (k - 8 * j)));
+            }
+            if (bits != 0)
+                return false;
+        }
+    }
+    disparity = static_cast<float>(p.min_disparity + best);
+    if (p.subpixel && best > 0 && best < n - 1) {
+        disparity += parabola_offset(cost[best - 1], m, cost[best + 1]);
+    }
+    best_cost = m;
+    return true;
+}
+#endif
+
+template <typename T>
+inline bool choose_fast(const T* cost, int n, const MatchParams& p, float& disparity,
+                        int32_t& best_cost) {
+#if defined(__SSE2__)
+    if constexpr (std::is_same_v<T, int16_t>) {
+        return choose_disparity_sse2(cost, n, p, disparity, best_cost);
+    }
+#endif
+    return choose_disparity(cost, n, p, disparity, best_cost);
 }
 
 void init_outputs(const cv::Mat& ref, cv::Mat& disparity, cv::Mat* min_cost) {
@@ -112,8 +197,7 @@ void init_outputs(const cv::Mat& ref, cv::Mat& disparity, cv::Mat* min_cost) {
 template <typename T>
 MatchStats match_fast(const cv::Mat& ref, const cv::Mat& other, const cv::Mat& mask,
                       const MatchParams& p, MatchReference reference, cv::Mat& disparity,
-                      cv::Mat* min_cost, cv::Mat* right = nullptr,
-                      MatchStats* right_stats = nullptr) {
+                      cv::Mat* min_cost, cv::Mat* right, MatchStats* right_stats) {
     MatchStats stats;
     const int w = ref.cols;
     const int h = ref.rows;
@@ -125,17 +209,20 @@ MatchStats match_fast(const cv::Mat& ref, const cv::Mat& other, const cv::Mat& m
     const int lp = w + p.max_disparity + dp;
     const bool left_ref = reference == MatchReference::kLeft;
 
-    std::vector<uint8_t> padded(static_cast<size_t>(h) * lp, 0);
-    for (int y = 0; y < h; ++y) {
+    // A ring of window + 1 padded rows holds every row the vertical slide touches.
+    const int ring = p.window + 1;
+    std::vector<uint8_t> padded(static_cast<size_t>(ring) * lp, 0);
+    auto padded_row = [&](int y) { return padded.data() + static_cast<size_t>(y % ring) * lp; };
+    auto load_row = [&](int y) {
         const uint8_t* src = other.ptr<uint8_t>(y);
-        uint8_t* dst = padded.data() + static_cast<size_t>(y) * lp;
+        uint8_t* dst = padded_row(y);
         if (left_ref) {
             for (int j = 0; j < w; ++j)
                 dst[j] = src[w - 1 - j];
         } else {
             std::copy(src, src + w, dst);
         }
-    }
+    };
     // Offset in a padded row of the other pixel at disparity min for reference column x.
     auto offset = [&](int x) {
         return left_ref ? w - 1 - x + p.min_disparity : x + p.min_disparity;
@@ -147,7 +234,8 @@ MatchStats match_fast(const cv::Mat& ref, const cv::Mat& other, const cv::Mat& m
     std::vector<uint8_t> wanted(w, 0);
     for (int row = 0; row < p.window; ++row) {
         const uint8_t* a = ref.ptr<uint8_t>(row);
-        const uint8_t* prow = padded.data() + static_cast<size_t>(row) * lp;
+        load_row(row);
+        const uint8_t* prow = padded_row(row);
         for (int x = 0; x < w; ++x) {
             const uint8_t av = a[x];
             const uint8_t* b = prow + offset(x);
@@ -161,14 +249,15 @@ MatchStats match_fast(const cv::Mat& ref, const cv::Mat& other, const cv::Mat& m
         if (y > r) {
             const uint8_t* a_in = ref.ptr<uint8_t>(y + r);
             const uint8_t* a_out = ref.ptr<uint8_t>(y - r - 1);
-            const uint8_t* p_in = padded.data() + static_cast<size_t>(y + r) * lp;
-            const uint8_t* p_out = padded.data() + static_cast<size_t>(y - r - 1) * lp;
+            load_row(y + r);
+            const uint8_t* p_in = padded_row(y + r);
+            const uint8_t* p_out = padded_row(y - r - 1);
             for (int x = 0; x < w; ++x) {
                 const uint8_t ai = a_in[x];
                 const uint8_t ao = a_out[x];
-                const uint8_t* bi = p_in + offset(x);
-                const uint8_t* bo = p_out + offset(x);
-                T* cs = colsum.data() + static_cast<size_t>(x) * dp;
+                const uint8_t* __restrict bi = p_in + offset(x);
+                const uint8_t* __restrict bo = p_out + offset(x);
+                T* __restrict cs = colsum.data() + static_cast<size_t>(x) * dp;
                 for (int k = 0; k < dp; ++k) {
                     cs[k] = static_cast<T>(cs[k] + absdiff(ai, bi[k]) - absdiff(ao, bo[k]));
                 }
@@ -200,11 +289,11 @@ MatchStats match_fast(const cv::Mat& ref, const cv::Mat& other, const cv::Mat& m
         float* out = disparity.ptr<float>(y);
         int32_t* out_cost = min_cost != nullptr ? min_cost->ptr<int32_t>(y) : nullptr;
         for (int x = s0; x <= s1; ++x) {
-            const T* box_prev = vol.data() + static_cast<size_t>(x - 1) * dp;
-            T* box = vol.data() + static_cast<size_t>(x) * dp;
+            const T* __restrict box_prev = vol.data() + static_cast<size_t>(x - 1) * dp;
+            T* __restrict box = vol.data() + static_cast<size_t>(x) * dp;
             if (x > s0) {
-                const T* cs_in = colsum.data() + static_cast<size_t>(x + r) * dp;
-                const T* cs_out = colsum.data() + static_cast<size_t>(x - r - 1) * dp;
+                const T* __restrict cs_in = colsum.data() + static_cast<size_t>(x + r) * dp;
+                const T* __restrict cs_out = colsum.data() + static_cast<size_t>(x - r - 1) * dp;
                 for (int k = 0; k < dp; ++k)
                     box[k] = static_cast<T>(box_prev[k] + cs_in[k] - cs_out[k]);
             }
@@ -216,7 +305,7 @@ MatchStats match_fast(const cv::Mat& ref, const cv::Mat& other, const cv::Mat& m
             ++stats.searches;
             float d = 0;
             int32_t c = 0;
-            if (choose_disparity(box, n, p, d, c)) {
+            if (choose_fast(box, n, p, d, c)) {
                 ++stats.matches;
                 out[x] = d;
                 if (out_cost != nullptr)
@@ -244,17 +333,48 @@ MatchStats match_fast(const cv::Mat& ref, const cv::Mat& other, const cv::Mat& m
                 continue;
             ++right_stats->searches;
             const T* base = vol.data() + static_cast<size_t>(xr + p.min_disparity) * dp;
-            for (int k = 0; k < n; ++k)
-                gathered[k] = base[static_cast<size_t>(k) * (dp + 1)];
+            T* g = gathered.data();
+            for (int k = 0; k < n; ++k, base += dp + 1)
+                g[k] = *base;
             float d = 0;
             int32_t c = 0;
-            if (choose_disparity(gathered.data(), n, p, d, c)) {
+            if (choose_fast(gathered.data(), n, p, d, c)) {
                 ++right_stats->matches;
                 rout[xr] = d;
             }
         }
     }
     return stats;
+}
+
+// The narrowest sum type that holds every window SAD of these images: 15-bit sums run the
+// signed SSE2 path, 16-bit the generic one, wider windows 32 bits.
+enum class SumWidth { k15, k16, k32 };
+SumWidth sum_width(const cv::Mat& a, const cv::Mat& b, int window) {
+    double max_a = 0;
+    double max_b = 0;
+    cv::minMaxLoc(a, nullptr, &max_a);
+    cv::minMaxLoc(b, nullptr, &max_b);
+    // |a - b| <= max(a, b) for non-negative pixels.
+    const int64_t max_sad =
+        static_cast<int64_t>(window) * window * static_cast<int64_t>(std::max(max_a, max_b));
+    if (max_sad <= std::numeric_limits<int16_t>::max())
+        return SumWidth::k15;
+    if (max_sad <= std::numeric_limits<uint16_t>::max())
+        return SumWidth::k16;
+    return SumWidth::k32;
+}
+
+template <typename... Args>
+MatchStats match_dispatch(SumWidth width, Args&&... args) {
+    switch (width) {
+        case SumWidth::k15:
+            return match_fast<int16_t>(std::forward<Args>(args)...);
+        case SumWidth::k16:
+            return match_fast<uint16_t>(std::forward<Args>(args)...);
+        default:
+            return match_fast<uint32_t>(std::forward<Args>(args)...);
+    }
 }
 
 }  // namespace
@@ -273,12 +393,8 @@ MatchStats match_sad(const cv::Mat& left, const cv::Mat& right, const cv::Mat& m
     const cv::Mat& ref = reference == MatchReference::kLeft ? left : right;
     const cv::Mat& other = reference == MatchReference::kLeft ? right : left;
     init_outputs(ref, disparity, min_cost);
-    // 16-bit sums hold any W x W SAD of 8-bit pixels up to W = 15 (15 * 15 * 255 = 57375).
-    const int64_t max_sad = static_cast<int64_t>(params.window) * params.window * 255;
-    if (max_sad <= std::numeric_limits<uint16_t>::max()) {
-        return match_fast<uint16_t>(ref, other, mask, params, reference, disparity, min_cost);
-    }
-    return match_fast<uint32_t>(ref, other, mask, params, reference, disparity, min_cost);
+    return match_dispatch(sum_width(left, right, params.window), ref, other, mask, params,
+                          reference, disparity, min_cost, nullptr, nullptr);
 }
 
 MatchStats match_sad_both(const cv::Mat& left, const cv::Mat& right, const cv::Mat& mask,
@@ -290,13 +406,8 @@ MatchStats match_sad_both(const cv::Mat& left, const cv::Mat& right, const cv::M
     MatchStats local;
     MatchStats* rs = right_stats != nullptr ? right_stats : &local;
     *rs = MatchStats{};
-    const int64_t max_sad = static_cast<int64_t>(params.window) * params.window * 255;
-    if (max_sad <= std::numeric_limits<uint16_t>::max()) {
-        return match_fast<uint16_t>(left, right, mask, params, MatchReference::kLeft,
-                                    left_disparity, nullptr, &right_disparity, rs);
-    }
-    return match_fast<uint32_t>(left, right, mask, params, MatchReference::kLeft, left_disparity,
-                                nullptr, &right_disparity, rs);
+    return match_dispatch(sum_width(left, right, params.window), left, right, mask, params,
+                          MatchReference::kLeft, left_disparity, nullptr, &right_disparity, rs);
 }
 
 MatchStats match_sad_reference(const cv::Mat& left, const cv::Mat& right, const cv::Mat& mask,
