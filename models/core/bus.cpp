@@ -31,7 +31,10 @@ const Bus::Mapping* Bus::decode(uint64_t address) const {
 void Bus::b_transport(int, tlm::tlm_generic_payload& tx, sc_core::sc_time& delay) {
     const uint64_t address = tx.get_address();
     const Mapping* m = decode(address);
-    if (m == nullptr || tx.get_data_length() > m->size - (address - m->base)) {
+    // A streaming burst (fixed-address FIFO window) only touches its streaming width.
+    const unsigned width = tx.get_streaming_width();
+    const uint64_t span = width != 0 && width < tx.get_data_length() ? width : tx.get_data_length();
+    if (m == nullptr || span > m->size - (address - m->base)) {
         ++decode_errors_;
         tx.set_response_status(tlm::TLM_ADDRESS_ERROR_RESPONSE);
         return;

@@ -5,3 +5,8 @@ if(TARGET dm642_model_emif)
     dm642_add_gtest(test_edma_emif SOURCES test_edma_emif.cpp LIBS dm642_model_edma
                     dm642_model_emif)
 endif()
+# Capture path: TVP5150 camera -> video port FIFOs -> this EDMA -> SDRAM (needs models/vport).
+if(TARGET dm642_model_vport)
+    dm642_add_gtest(test_edma_vport SOURCES test_edma_vport.cpp LIBS dm642_model_edma
+                    dm642_model_vport TIMEOUT 120)
+endif()
