@@ -72,10 +72,45 @@ int median_edge_magnitude(const cv::Mat& magnitude) {
     return 0;
 }
 
+int64_t count_at_or_above(const cv::Mat& magnitude, int threshold) {
+    check_magnitude(magnitude, "count_at_or_above");
+    if (threshold <= 0)
+        return static_cast<int64_t>(magnitude.total());
+    if (threshold > 65535)
+        return 0;
+    const auto t = static_cast<uint16_t>(threshold);
+    int64_t count = 0;
+    for (int y = 0; y < magnitude.rows; ++y) {
+        const uint16_t* m = magnitude.ptr<uint16_t>(y);
+        int row_count = 0;
+        for (int x = 0; x < magnitude.cols; ++x)
+            row_count += m[x] >= t ? 1 : 0;
+        count += row_count;
+    }
+    return count;
+}
+
 int default_edge_threshold(const cv::Mat& magnitude) {
     check_magnitude(magnitude, "default_edge_threshold");
-    const int median = median_edge_magnitude(magnitude);
-    return std::clamp(median, kEdgeThresholdFloor, kEdgeThresholdTexture);
+    // clamp(median, floor, cap) is the largest t in [floor, cap] with at least half the pixels
+    // at or above it (or floor when there is none), and that count falls as t rises, so a
+    // binary search over the 9 candidates needs at most 4 vectorised counting passes instead
+    // of a full (scalar, scattered) histogram for the median.
+    const int64_t need = (static_cast<int64_t>(magnitude.total()) + 1) / 2;
+    int lo = kEdgeThresholdFloor;  // answer >= lo
+    int hi = kEdgeThresholdTexture;
+    if (count_at_or_above(magnitude, hi) >= need)
+        return hi;
+    // Invariant: count(lo) >= need or lo == floor; count(hi) < need.
+    while (hi - lo > 1) {
+        const int mid = lo + (hi - lo) / 2;
+        if (count_at_or_above(magnitude, mid) >= need) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    return lo;
 }
 
 }  // namespace dm642

@@ -24,7 +24,10 @@ constexpr int kEdgeThresholdFloor = 4;
 // Returns a value in [kEdgeThresholdFloor, kEdgeThresholdTexture].
 int default_edge_threshold(const cv::Mat& magnitude);
 
-// The largest t with at least ceil(N / 2) of the N pixels at magnitude >= t.
+// The largest t with at least ceil(N / 2) of the N pixels at magnitude >= t (0 if none).
 int median_edge_magnitude(const cv::Mat& magnitude);
+
+// Number of pixels with magnitude >= threshold (all of them for threshold <= 0).
+int64_t count_at_or_above(const cv::Mat& magnitude, int threshold);
 
 }  // namespace dm642

@@ -8,6 +8,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -74,6 +75,23 @@ TEST(DefaultEdgeThreshold, MedianRule) {
     EXPECT_EQ(select_features(flat, default_edge_threshold(flat), mask), 0);
     // Values past the histogram's range still count.
     EXPECT_EQ(median_edge_magnitude(cv::Mat(3, 3, CV_16UC1, cv::Scalar(5000))), 1023);
+}
+
+TEST(DefaultEdgeThreshold, EqualsClampedMedianOnRandomMagnitudes) {
+    // The fast search must agree with the histogram definition whatever the distribution:
+    // medians below, inside and above the clamp range.
+    cv::RNG rng(5);
+    for (int i = 0; i < 200; ++i) {
+        const int rows = 1 + rng.uniform(0, 40), cols = 1 + rng.uniform(0, 40);
+        cv::Mat m(rows, cols, CV_16UC1);
+        rng.fill(m, cv::RNG::UNIFORM, 0, 1 + rng.uniform(0, 30));
+        const int expect =
+            std::clamp(median_edge_magnitude(m), kEdgeThresholdFloor, kEdgeThresholdTexture);
+        ASSERT_EQ(default_edge_threshold(m), expect) << rows << "x" << cols << " case " << i;
+        const int t = rng.uniform(-2, 35);
+        cv::Mat mask;
+        ASSERT_EQ(count_at_or_above(m, t), select_features(m, t, mask));
+    }
 }
 
 // On the Middlebury pairs the matching stage needs at least 25 % of the pixels as features
