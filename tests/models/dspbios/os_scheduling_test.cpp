@@ -1,6 +1,7 @@
 // Preemption, priorities and SWI ordering. One bench and one sc_start per TEST.
 #include <gtest/gtest.h>
 
+#include "models/core/params.h"
 #include "tests/models/dspbios/bench.h"
 
 namespace dm642 {
@@ -186,6 +187,69 @@ TEST(OsScheduling, HwiPreemptsARunningSwiAndPostingTwiceRunsTwice) {
     const uint64_t busy_isr = b.p.hwi_entry_cycles + 700 + b.p.hwi_exit_cycles;
     const uint64_t end = 1000 + 2 * post_isr + busy_isr + 2 * (b.p.swi_run_cycles + 20000);
     EXPECT_EQ(swi_end, b.cycle(end));
+}
+
+}  // namespace
+}  // namespace dm642
+
+namespace dm642 {
+namespace {
+
+using test::Bench;
+
+// The ranging firmware's pattern: an ISR posts a semaphore that a higher task pends on.
+TEST(OsScheduling, HwiPostReadiesAHigherTaskThatRunsAfterTheHwiReturns) {
+    Bench b;
+    Semaphore& sem = b.os.create_semaphore("field", 0);
+    sc_core::sc_time high_woke, low_done;
+    Task& low = b.os.create_task("low", 2, [&](TaskContext& c) {
+        c.consume(100000);
+        low_done = c.now();
+    });
+    b.os.create_task("high", 8, [&](TaskContext& c) {
+        c.sem_pend(sem);
+        high_woke = c.now();
+        c.consume(5000);
+    });
+    b.os.bind_hwi(8, "edma_isr", [&](TaskContext& c) { c.sem_post(sem); });
+    b.pulse_at(b.cycle(30000), irq_event::kEdmaInt);
+    sc_core::sc_start(b.cycle(200000));
+    const uint64_t sw = b.p.tsk_switch_cycles;
+    const uint64_t isr = b.p.hwi_entry_cycles + b.p.sem_cycles + b.p.hwi_exit_cycles;
+    EXPECT_EQ(high_woke, b.cycle(30000 + isr + sw));
+    // low: first dispatch after high blocked; then delayed by the ISR, the switch to high,
+    // high's work and the switch back.
+    EXPECT_EQ(low_done, b.cycle(sw + b.p.sem_cycles + sw + 100000 + isr + sw + 5000 + sw));
+    EXPECT_EQ(low.stats().preemptions, 1u);
+    EXPECT_EQ(low.stats().overhead_cycles, 2 * sw);
+}
+
+TEST(OsParamsTable, DefaultsOfTheParameterTableMatchTheStructDefaults) {
+    const Config config;
+    const OsParams from_table = OsParams::from_config(config);
+    const OsParams built_in;
+    EXPECT_EQ(from_table.hwi_entry_cycles, built_in.hwi_entry_cycles);
+    EXPECT_EQ(from_table.hwi_exit_cycles, built_in.hwi_exit_cycles);
+    EXPECT_EQ(from_table.swi_post_cycles, built_in.swi_post_cycles);
+    EXPECT_EQ(from_table.swi_run_cycles, built_in.swi_run_cycles);
+    EXPECT_EQ(from_table.tsk_switch_cycles, built_in.tsk_switch_cycles);
+    EXPECT_EQ(from_table.sem_cycles, built_in.sem_cycles);
+    EXPECT_EQ(from_table.clk_hwi_cycles, built_in.clk_hwi_cycles);
+    EXPECT_EQ(from_table.clk_prd_us, built_in.clk_prd_us);
+    for (const char* name :
+         {"dspbios.hwi_entry_cycles", "dspbios.hwi_exit_cycles", "dspbios.swi_post_cycles",
+          "dspbios.swi_run_cycles", "dspbios.tsk_switch_cycles", "dspbios.sem_cycles",
+          "dspbios.clk_hwi_cycles"}) {
+        const ParamSpec* spec = platform_param_schema().find(name);
+        ASSERT_NE(spec, nullptr) << name;
+        EXPECT_EQ(spec->source.rfind("assumption", 0), 0u) << name << " must be an assumption";
+    }
+}
+
+TEST(OsParamsTable, SetOverridesReachTheOs) {
+    Config config;
+    config.set_assignment("dspbios.tsk_switch_cycles=333");
+    EXPECT_EQ(OsParams::from_config(config).tsk_switch_cycles, 333u);
 }
 
 }  // namespace
