@@ -17,6 +17,7 @@
 #include <array>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -129,6 +130,11 @@ public:
     void fifo_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay);
 
     // --- Observers for checkers and traces.
+    // Called with a FIFO's level just before and just after each EDMA read (the peaks and
+    // troughs of the saw-tooth), at the read's time; for FIFO-fill counter tracks.
+    using FillObserver =
+        std::function<void(VpFifo fifo, const sc_core::sc_time& t, uint32_t level)>;
+    void set_fill_observer(FillObserver observer) { fill_observer_ = std::move(observer); }
     uint32_t fifo_capacity(VpFifo f) const { return fifos_[idx(f)].capacity; }
     uint32_t fifo_threshold(VpFifo f) const { return fifos_[idx(f)].threshold; }
     // Level at time t >= the last processed time (earlier t gives the current level).
@@ -229,7 +235,7 @@ private:
     uint32_t field_lines_ = 0;
     uint32_t field_events_start_ = 0;
     Stats stats_;
-    std::vector<uint8_t> scratch_[3];
+    FillObserver fill_observer_;
 };
 
 }  // namespace dm642

@@ -9,6 +9,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <systemc>
 
+#include <algorithm>
+#include <iostream>
+
 #include "models/core/params.h"
 #include "models/tvp5150/camera.h"
 #include "models/tvp5150/pal_fit.h"
@@ -121,7 +124,21 @@ TEST(VportStereoBench, HundredStereoFramesLandBitExactWithoutOverrun) {
     test::EdmaStandIn edma0("edma0", vp0, latency, true);
     test::EdmaStandIn edma1("edma1", vp1, latency, true);
 
+    uint32_t max_level_at_reads = 0;
+    vp0.set_fill_observer([&](VpFifo f, const sc_core::sc_time&, uint32_t level) {
+        if (f == VpFifo::kY)
+            max_level_at_reads = std::max(max_level_at_reads, level);
+    });
+
     sc_core::sc_start();
+
+    std::cout << "[ sim      ] " << sc_core::sc_time_stamp().to_seconds()
+              << " s simulated; vp0 Y peak " << vp0.peak_fill(VpFifo::kY) << " B, vp1 Y peak "
+              << vp1.peak_fill(VpFifo::kY) << " B, Cb peak " << vp0.peak_fill(VpFifo::kCb)
+              << " B, EDMA events "
+              << edma0.events_seen[0] + edma0.events_seen[1] + edma0.events_seen[2] << " + "
+              << edma1.events_seen[0] + edma1.events_seen[1] + edma1.events_seen[2] << "\n";
+    EXPECT_EQ(max_level_at_reads, vp0.peak_fill(VpFifo::kY));
 
     EXPECT_EQ(left.stats().frames_delivered, kFrames);
     EXPECT_EQ(right.stats().frames_delivered, kFrames);

@@ -24,9 +24,10 @@ struct Rig {
     bt::Frame422 frame = bt::make_frame();
     std::vector<uint8_t> line = std::vector<uint8_t>(bt::kLineBytes);
 
-    explicit Rig(bool scale = true) {
+    explicit Rig(bool scale = true, const char* field = "field1") {
         dm642::Config cfg;
         cfg.set("vp.scale_half", scale ? "true" : "false", "test");
+        cfg.set("vp.capture_field", field, "test");
         port.program_capture(cfg);
         for (size_t i = 0; i < frame.y.size(); ++i)
             frame.y[i] = static_cast<uint8_t>(i * 7 + 3);
@@ -181,4 +182,60 @@ TEST(VideoPortUnit, FieldSelectionSkipsField2AndCompletesField1) {
     for (int l = 336; l <= 340; ++l, c += bt::kLineBytes)
         rig.feed(l, c);
     EXPECT_EQ(rig.port.stats().lines_captured, 288u);  // field 2 not captured
+}
+
+TEST(VideoPortUnit, FrameModeCapturesBothFieldsAndSetsFrmc) {
+    Rig rig(true, "frame");
+    uint64_t c = 0;
+    for (int l = 23; l <= 624; ++l, c += bt::kLineBytes)
+        rig.feed(l, c);
+    EXPECT_EQ(rig.port.stats().lines_captured, 576u);
+    EXPECT_EQ(rig.port.stats().fields_captured, 2u);
+    EXPECT_EQ(rig.port.stats().frames_captured, 1u);
+    const uint32_t st = rig.port.vcastat.value();
+    EXPECT_NE(st & vp::kFrmc, 0u);
+    EXPECT_NE(st & vp::kF1c, 0u);
+    EXPECT_NE(st & vp::kF2c, 0u);
+    // Only CCMPA at the frame end: without sc_start no arrival is processed, so no COVRA.
+    EXPECT_EQ(rig.port.irq.pulses(), 1u);
+}
+
+TEST(VideoPortUnit, FrameModeSkipsAnOrphanField2) {
+    Rig rig(true, "frame");
+    uint64_t c = 0;
+    for (int l = 336; l <= 624; ++l, c += bt::kLineBytes)
+        rig.feed(l, c);
+    EXPECT_EQ(rig.port.stats().lines_captured, 0u);
+}
+
+TEST(VideoPortUnit, OneShotCaptureWaitsForTheIsrToClearF1c) {
+    Rig rig;
+    rig.port.debug_write32(vp::kVcactl, rig.port.vcactl.value() & ~vp::kCon);
+    uint64_t c = 0;
+    auto field1 = [&] {
+        for (int l = 23; l <= 311; ++l, c += bt::kLineBytes)
+            rig.feed(l, c);
+    };
+    field1();
+    EXPECT_EQ(rig.port.stats().lines_captured, 288u);
+    field1();
+    EXPECT_EQ(rig.port.stats().lines_captured, 288u);  // F1C still set: not captured
+    rig.port.debug_write32(vp::kVcastat, vp::kF1c);
+    EXPECT_EQ(rig.port.vcastat.value() & vp::kF1c, 0u);
+    field1();
+    EXPECT_EQ(rig.port.stats().lines_captured, 576u);
+    EXPECT_EQ(rig.port.stats().fields_captured, 2u);
+}
+
+TEST(VideoPortUnit, ShortLineIsPaddedBlackAndCounted) {
+    Rig rig(false);
+    bt::encode_line(rig.frame, 23, rig.line.data());
+    rig.port.on_line(rig.line.data(), bt::kActiveOffset + 100, sc_core::SC_ZERO_TIME);
+    EXPECT_EQ(rig.port.stats().short_lines, 1u);
+    std::vector<uint8_t> got(720);
+    ASSERT_EQ(rig.read(vp::kYsrca, got.data(), 720, bt::kLineBytes), tlm::TLM_OK_RESPONSE);
+    EXPECT_EQ(got[0], bt::clamp_sample(rig.frame.y[0]));
+    EXPECT_EQ(got[49], bt::clamp_sample(rig.frame.y[49]));
+    EXPECT_EQ(got[50], bt::kBlankY);
+    EXPECT_EQ(got[719], bt::kBlankY);
 }
