@@ -212,4 +212,9 @@ StreamMissEstimate estimate_stream_misses(const CacheGeometry& l1, const CacheGe
     return e;
 }
 
+double stream_stall_cycles(const StreamMissEstimate& e, const MissPenalties& p) {
+    return static_cast<double>(e.l1d_misses) * p.l1d_miss_cycles +
+           static_cast<double>(e.l2_misses) * p.l2_miss_cycles;
+}
+
 }  // namespace dm642

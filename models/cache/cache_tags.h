@@ -109,4 +109,14 @@ LevelMisses estimate_level_misses(const CacheGeometry& g, const StreamPattern& p
 StreamMissEstimate estimate_stream_misses(const CacheGeometry& l1, const CacheGeometry& l2,
                                           const StreamPattern& pattern, bool l2_cached);
 
+// Stall cycles of a stream from its misses: every L1D miss pays the L2 access
+// (l1d.miss_cycles); every L2 miss pays in addition its line fill (l2.miss_overhead_cycles +
+// the EMIF time of a 128-byte line, in CPU cycles). miss_penalties_from(Config) in
+// l2_controller.h fills these from the platform parameters.
+struct MissPenalties {
+    double l1d_miss_cycles = 6;
+    double l2_miss_cycles = 0;
+};
+double stream_stall_cycles(const StreamMissEstimate& estimate, const MissPenalties& penalties);
+
 }  // namespace dm642

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "models/core/params.h"
+#include "models/sdram/sdram.h"
 
 namespace dm642 {
 
@@ -23,6 +24,21 @@ L2Config L2Config::from(const Config& config) {
     c.sdram_cacheable = config.get_bool("l2.sdram_cacheable");
     c.validate();
     return c;
+}
+
+MissPenalties miss_penalties_from(const Config& config) {
+    MissPenalties p;
+    p.l1d_miss_cycles = static_cast<double>(config.get_int("l1d.miss_cycles"));
+    const SdramGeometry g = sdram_geometry_from(config);
+    const SdramTiming t = sdram_timing_from(config);
+    const uint32_t line = l2_cache_geometry(64).line_bytes;
+    const uint64_t span = 1u << 20;
+    const double eclk_per_line = sequential_transfer_cycles(g, t, span, line, true) / (span / line);
+    const double cpu_per_eclk =
+        config.get_double("cpu.clock_mhz") / config.get_double("emif.clock_mhz");
+    p.l2_miss_cycles = static_cast<double>(config.get_int("l2.miss_overhead_cycles")) +
+                       eclk_per_line * cpu_per_eclk;
+    return p;
 }
 
 // ---------------------------------------------------------------------------- registers

@@ -61,6 +61,12 @@ struct L2Stats {
     uint64_t miss_wait_ps = 0;
 };
 
+// Penalties for the cost model's fast path, in CPU cycles: l1d.miss_cycles, and for an L2
+// miss l2.miss_overhead_cycles + the mean EMIF time of one 128-byte line in a sequential
+// stream of fills with the bus otherwise idle (sequential_transfer_cycles over 1 MiB), scaled
+// by cpu.clock_mhz / emif.clock_mhz. Contention with the EDMA is not in it.
+MissPenalties miss_penalties_from(const Config& config);
+
 // CCFG (L2MODE, read-only here: the split is a platform parameter) and MAR128..MAR191.
 class L2Registers : public Peripheral {
 public:

@@ -6,6 +6,8 @@
 #include <algorithm>
 
 #include "models/cache/cache_tags.h"
+#include "models/cache/l2_controller.h"
+#include "models/core/params.h"
 
 namespace dm642 {
 namespace {
@@ -90,7 +92,9 @@ struct Case {
 };
 
 // Readable test names in ctest instead of a byte dump.
-void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+void PrintTo(const Case& c, std::ostream* os) {
+    *os << c.name;
+}
 
 class StreamEstimate : public ::testing::TestWithParam<Case> {};
 
@@ -150,6 +154,22 @@ TEST(StreamEstimate, L2SramPatternHasNoL2Misses) {
     // 100000 bytes from 0x1000: ceil(100000 / 64) = 1563 lines, all overflow L1 twice.
     EXPECT_EQ(e.lines_per_pass_l1, 1563u);
     EXPECT_EQ(e.l1d_misses, 2u * 1563u);
+}
+
+TEST(StreamEstimate, StallCyclesWeighTheMisses) {
+    StreamMissEstimate e;
+    e.l1d_misses = 100;
+    e.l2_misses = 10;
+    EXPECT_DOUBLE_EQ(stream_stall_cycles(e, MissPenalties{6, 150}), 100 * 6 + 10 * 150);
+}
+
+TEST(StreamEstimate, DefaultL2MissPenaltyFromThePlatformParameters) {
+    const MissPenalties p = miss_penalties_from(Config{});
+    EXPECT_DOUBLE_EQ(p.l1d_miss_cycles, 6.0);
+    // Per 128-byte line: CL 3 + 16 beats, a row change (tRP + tRCD = 4) every 16 lines, and
+    // about 0.18 % refresh: 19.28 ECLK = 87.0 CPU cycles at 600/133 MHz, plus 8 overhead.
+    const double eclk = (3 + 16 + 4.0 / 16) * (1 + 3.75 / 2075);
+    EXPECT_NEAR(p.l2_miss_cycles, 8 + eclk * 600.0 / 133.0, 0.05);
 }
 
 }  // namespace
