@@ -184,7 +184,9 @@ int64_t emif_line_fill_cpu_cycles(const EmifTiming& timing, int line_bytes) {
 }
 
 int64_t CostParams::effective_l2_miss_cycles() const {
-    return l2_miss_cycles > 0 ? l2_miss_cycles : emif_line_fill_cpu_cycles(emif, l2_line_bytes);
+    return l2_miss_cycles > 0
+               ? l2_miss_cycles
+               : emif_line_fill_cpu_cycles(emif, l2_line_bytes) + l2_miss_overhead_cycles;
 }
 
 int resource_bound(const std::vector<OpCount>& ops,
@@ -239,7 +241,8 @@ MemCost predict_memory(const std::vector<MemStream>& streams, const CostParams& 
     const bool l2_cache = params.l2_cache_bytes > 0;
     // Without an L2 cache, external lines are filled straight into L1D (64-byte fills).
     EmifTiming direct = params.emif;
-    const int64_t l1_fill_external = emif_line_fill_cpu_cycles(direct, params.l1d_line_bytes);
+    const int64_t l1_fill_external =
+        emif_line_fill_cpu_cycles(direct, params.l1d_line_bytes) + params.l2_miss_overhead_cycles;
     for (const MemStream& s : streams) {
         if (s.bytes < 0 || s.passes < 0)
             throw std::invalid_argument("negative stream " + s.name);

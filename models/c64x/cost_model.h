@@ -105,7 +105,9 @@ struct CostParams {
         6;                    // IMG_pix_sat header: "includes 6 cycles of function call overhead"
     int branch_latency = 6;   // dm642-facts.md 1: branch 5 delay slots
     int l1d_miss_cycles = 6;  // assumption: L1D miss served by L2 (not found)
-    int64_t l2_miss_cycles = 0;  // 0 = derive from `emif` (emif_line_fill_cpu_cycles)
+    int64_t l2_miss_cycles = 0;  // 0 = derive: EMIF line fill + l2_miss_overhead_cycles
+    int l2_miss_overhead_cycles =
+        8;  // assumption: L2 controller overhead (l2.miss_overhead_cycles)
     EmifTiming emif;
     int l1d_line_bytes = 64;             // dm642-facts.md 2 (S5)
     int l2_line_bytes = 128;             // dm642-facts.md 2 (S6)

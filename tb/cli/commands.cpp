@@ -6,6 +6,7 @@ Command add_params_command(CLI::App& app);
 Command add_range_command(CLI::App& app);
 Command add_calibrate_command(CLI::App& app);
 Command add_evaluate_command(CLI::App& app);
+Command add_costmodel_command(CLI::App& app);
 
 std::vector<Command> add_all_commands(CLI::App& app) {
     std::vector<Command> commands;
@@ -13,6 +14,7 @@ std::vector<Command> add_all_commands(CLI::App& app) {
     commands.push_back(add_range_command(app));
     commands.push_back(add_calibrate_command(app));
     commands.push_back(add_evaluate_command(app));
+    commands.push_back(add_costmodel_command(app));
     return commands;
 }
 
