@@ -143,6 +143,15 @@ ParamSchema build_schema() {
               "paper 4.1"));
     s.add(num("algo.max_disparity", T::kInt, "48", "pixels", 0, 1024, "largest disparity searched",
               "paper 4.1"));
+    s.add(num("algo.gauss_size", T::kInt, "5", "pixels", 1, 31,
+              "Gaussian kernel side (odd; taps Q8, docs/kernels.md)",
+              "assumption: paper 3.1 gives no size; 5 covers +-2 sigma at sigma 1"));
+    s.add(num("algo.gauss_sigma", T::kDouble, "1.0", "pixels", 0.1, 20,
+              "Gaussian standard deviation (eq. 1)", "assumption: paper 3.1 gives no sigma"));
+    s.add(num("algo.edge_threshold", T::kInt, "0", "8-dir Sobel units", 0, 1020,
+              "feature threshold on the 8-direction magnitude; 0 = default rule (median "
+              "clamped to [4, 12], docs/kernels.md)",
+              "assumption: paper 3.2 gives no threshold"));
     // --- DSP/BIOS kernel overheads (SPRAA16D defers its numbers to a results file that was
     // not retrieved: every count is an assumption, reasoning in docs/models/dspbios.md)
     s.add(num("dspbios.hwi_entry_cycles", T::kInt, "60", "CPU cycles", 0, 100000,

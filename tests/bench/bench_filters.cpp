@@ -14,6 +14,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -176,7 +177,11 @@ int threshold_sweep() {
             for (int x = 0; x < l.cols; ++x)
                 valid += nonocc.at<uint8_t>(y, x) == 255 && gt.at<uint8_t>(y, x) != 0;
         const int def = default_edge_threshold(mag);
-        for (int t : {1, 4, 8, 12, 16, 24, 32, def}) {
+        std::vector<int> thresholds = {1, 4, 8, 12, 16, 24, 32};
+        if (std::find(thresholds.begin(), thresholds.end(), def) == thresholds.end()) {
+            thresholds.push_back(def);
+        }
+        for (int t : thresholds) {
             cv::Mat mask;
             select_features(mag, t, mask);
             int64_t feat = 0, kept = 0, bad = 0;
