@@ -36,7 +36,7 @@ struct PipelineParams {
 };
 
 // What confidence_region / confidence_threshold == 0 stand for (docs/matching.md).
-constexpr double kDefaultConfidenceThreshold = 2.0;
+constexpr double kDefaultConfidenceThreshold = 20.0;
 
 // What each stage processed in this frame: the C64x cycle model takes its trip counts here.
 struct PipelineWorkload {

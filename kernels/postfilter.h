@@ -9,9 +9,9 @@
 namespace dm642 {
 
 struct ConfidenceParams {
-    int region = 15;         // side of the non-overlapping square regions (tiles), >= 1
-    double threshold = 2.0;  // f(R) below this removes the region's disparities
-    double delta = 0.01;     // eq. 11 delta, > 0
+    int region = 15;          // side of the non-overlapping square regions (tiles), >= 1
+    double threshold = 20.0;  // f(R) below this removes the region's disparities
+    double delta = 0.01;      // eq. 11 delta, > 0
 };
 
 struct ConfidenceStats {

@@ -83,8 +83,8 @@ protected:
 TEST_F(PipelineTsukuba, AccurateAgainstGroundTruth) {
     const PipelineResult r = run_pipeline(pair_.left, pair_.right, PipelineParams{});
     const DisparityMetrics m = evaluate_disparity(r.disparity, pair_.gt, pair_.mask);
-    // Measured 4.66% bad-1 at 65.3% density (docs/accuracy.md); StereoBM is 4.85%.
-    EXPECT_LT(m.bad1, 0.055);
+    // Measured 4.21% bad-1 at 63.6% density (docs/accuracy.md); StereoBM is 4.85%.
+    EXPECT_LT(m.bad1, 0.05);
     EXPECT_GT(m.density, 0.55);
     // Each filter removes something and never adds.
     const DisparityMetrics raw = evaluate_disparity(r.raw_disparity, pair_.gt, pair_.mask);
@@ -120,8 +120,9 @@ TEST_F(PipelineTsukuba, GainAndOffsetMismatchDoesNotCollapse) {
     pair_.right.convertTo(dimmer, CV_8UC1, 0.8, 20.0);
     const PipelineResult r = run_pipeline(pair_.left, dimmer, PipelineParams{});
     const DisparityMetrics m = evaluate_disparity(r.disparity, pair_.gt, pair_.mask);
-    EXPECT_LT(m.bad1, 0.06);
-    EXPECT_GT(m.density, 0.45);
+    // Measured 4.38% at 62.8% (matching on raw Gaussian grey gives 13.0% at 31.1%).
+    EXPECT_LT(m.bad1, 0.055);
+    EXPECT_GT(m.density, 0.50);
 }
 
 TEST_F(PipelineTsukuba, StageByStageEqualsRunPipeline) {
