@@ -646,7 +646,7 @@ void Edma::finish(Request& r, unsigned queue) {
     } else if (r.opt.atcint) {
         post_completion(r.opt.atcc);
     }
-    if (observer_) {
+    if (!observers_.empty()) {
         EdmaTrRecord rec;
         rec.channel = r.channel;
         rec.queue = queue;
@@ -656,7 +656,8 @@ void Edma::finish(Request& r, unsigned queue) {
         rec.bytes = r.bytes;
         rec.final = r.final;
         rec.error = r.error;
-        observer_(rec);
+        for (const auto& observer : observers_)
+            observer(rec);
     }
 }
 

@@ -198,8 +198,14 @@ public:
     // "queues": [{"name": "urgent", ...} x4], "unknown_events", "interrupts"}; times in us.
     nlohmann::json stats_json() const;
 
+    // Observers of finished TRs (timeline writer, checkers); each is called in order.
+    void add_tr_observer(std::function<void(const EdmaTrRecord&)> observer) {
+        observers_.push_back(std::move(observer));
+    }
+    // Replaces every observer with this one.
     void set_tr_observer(std::function<void(const EdmaTrRecord&)> observer) {
-        observer_ = std::move(observer);
+        observers_.clear();
+        add_tr_observer(std::move(observer));
     }
 
 protected:
@@ -272,7 +278,7 @@ private:
     std::array<EdmaChannelStats, kEdmaChannels + 1> channel_stats_{};
     std::array<EdmaQueueStats, kEdmaQueues> queue_stats_{};
     uint64_t unknown_events_ = 0;
-    std::function<void(const EdmaTrRecord&)> observer_;
+    std::vector<std::function<void(const EdmaTrRecord&)>> observers_;
 };
 
 }  // namespace dm642
