@@ -174,8 +174,10 @@ int run_range(const RangeOptions& o) {
     nlohmann::json timing = nlohmann::json::object();
     timing["load"] = load_ms;
     timing["rectify"] = rectify_ms;
-    for (const StageTiming& stage : result.timing)
-        timing[stage.name] = stage.ms;
+    // A stage reported more than once (e.g. per view) is summed, never silently overwritten.
+    for (const StageTiming& stage : result.timing) {
+        timing[stage.name] = timing.value(stage.name, 0.0) + stage.ms;
+    }
     timing["triangulate"] = triangulate_ms;
     const int64_t roi_pixels = static_cast<int64_t>(roi.area());
     const int64_t points = estimate ? estimate->points : count_valid(result.disparity, roi);

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -17,6 +18,8 @@
 
 #include "kernels/calibration.h"
 #include "kernels/io.h"
+#include "kernels/rectify.h"
+#include "kernels/triangulation.h"
 
 namespace dm642 {
 namespace {
@@ -152,9 +155,12 @@ cv::Mat render_plane(const SyntheticScene& s, const cv::Mat& texture, double tex
     return image;
 }
 
-TEST(RangeCli, SyntheticPlaneDistanceWithinOnePercent) {
-    const fs::path out = fresh_dir("synthetic");
-    const SyntheticScene s;
+// Renders the scene once per process into DIR: left.png, right.png, and three descriptions of
+// the same pair: calib.txt (Middlebury), rectified.yaml (project YAML, rectified: true) and
+// raw.yaml (rectified: false, so the run goes through stereoRectify + remap).
+fs::path synthetic_scene_dir(const SyntheticScene& s) {
+    const fs::path out = fs::path(DM642_SYSTEM_OUT) / "synthetic_scene";
+    fs::create_directories(out);
     const double texel_mm = 3;
     cv::Mat noise(400, 500, CV_8UC1);
     cv::RNG rng(642);
@@ -169,40 +175,82 @@ TEST(RangeCli, SyntheticPlaneDistanceWithinOnePercent) {
         << "cam1=[" << s.f << " 0 " << s.cx_right << "; 0 " << s.f << " " << s.cy << "; 0 0 1]\n"
         << "doffs=" << s.cx_right - s.cx_left << "\nbaseline=" << s.baseline
         << "\nwidth=" << s.size.width << "\nheight=" << s.size.height << "\nndisp=48\n";
+    for (const bool rectified : {true, false}) {
+        std::ofstream((out / (rectified ? "rectified.yaml" : "raw.yaml")).string())
+            << "image_size: {width: " << s.size.width << ", height: " << s.size.height << "}\n"
+            << "rectified: " << (rectified ? "true" : "false") << "\n"
+            << "left: {fx: " << s.f << ", fy: " << s.f << ", cx: " << s.cx_left << ", cy: " << s.cy
+            << "}\n"
+            << "right: {fx: " << s.f << ", fy: " << s.f << ", cx: " << s.cx_right
+            << ", cy: " << s.cy << "}\n"
+            << "translation_mm: [" << -s.baseline << ", 0, 0]\n";
+    }
+    return out;
+}
 
+class SyntheticPlane : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(SyntheticPlane, DistanceWithinOnePercent) {
+    const std::string calib_name = GetParam();
+    const SyntheticScene s;
+    const fs::path scene = synthetic_scene_dir(s);
+    const fs::path out = fresh_dir(std::string("synthetic_") + calib_name);
     const cv::Rect roi(100, 70, 120, 100);
     const RunResult r =
-        run_dm642tb({"range", "--left", (out / "left.png").string(), "--right",
-                     (out / "right.png").string(), "--calib", (out / "calib.txt").string(), "--roi",
-                     "100,70,120,100", "--out", (out / "result").string()},
-                    "synthetic");
+        run_dm642tb({"range", "--left", (scene / "left.png").string(), "--right",
+                     (scene / "right.png").string(), "--calib", (scene / calib_name).string(),
+                     "--roi", "100,70,120,100", "--out", out.string()},
+                    std::string("synthetic_") + calib_name);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("target distance:"), std::string::npos) << r.out;
 
     // Truth: the median over the ROI's pixels of their exact 3-D distance from the midpoint.
+    // The ROI is in the rectified left view; for raw.yaml that view comes from stereoRectify,
+    // whose P1 says which ray each rectified pixel is (R1 = identity for this pure x baseline).
+    RectifiedGeometry g;
+    g.fx = g.fy = s.f;
+    g.cx_left = s.cx_left;
+    g.cy = s.cy;
+    bool resampled = false;
+    if (calib_name == "raw.yaml") {
+        const StereoCalibration c = load_calibration((scene / calib_name).string());
+        const Rectification rect = build_rectification(c, s.size);
+        ASSERT_LT(cv::norm(rect.r1 - cv::Matx33d::eye()), 1e-9);
+        g = rect.geometry;
+        resampled = true;
+    }
     std::vector<double> truth;
     for (int y = roi.y; y < roi.y + roi.height; ++y) {
         for (int x = roi.x; x < roi.x + roi.width; ++x) {
-            const double X = (x - s.cx_left) * s.z / s.f - s.baseline / 2;
-            const double Y = (y - s.cy) * s.z / s.f;
+            const double X = (x - g.cx_left) * s.z / g.fx - s.baseline / 2;
+            const double Y = (y - g.cy) * s.z / g.fy;
             truth.push_back(std::sqrt(X * X + Y * Y + s.z * s.z));
         }
     }
     std::sort(truth.begin(), truth.end());
-    const double truth_cm = truth[truth.size() / 2] / 10;
+    const double truth_cm = (truth[truth.size() / 2 - 1] + truth[truth.size() / 2]) / 20;
 
-    const nlohmann::json j = nlohmann::json::parse(slurp((out / "result/range.json").string()));
+    const nlohmann::json j = nlohmann::json::parse(slurp((out / "range.json").string()));
     ASSERT_TRUE(j["target_distance_cm"].is_number()) << j.dump();
     const double got_cm = j["target_distance_cm"].get<double>();
-    std::printf("synthetic plane: target %.3f cm, truth %.3f cm (%.3f%%), %lld points\n", got_cm,
-                truth_cm, 100 * (got_cm - truth_cm) / truth_cm,
+    std::printf("synthetic plane (%s): target %.3f cm, truth %.3f cm (%+.3f%%), %lld points\n",
+                calib_name.c_str(), got_cm, truth_cm, 100 * (got_cm - truth_cm) / truth_cm,
                 static_cast<long long>(j["points"].get<int64_t>()));
     EXPECT_NEAR(got_cm, truth_cm, 0.01 * truth_cm);
     EXPECT_GT(j["points"].get<int64_t>(), 100);
     EXPECT_EQ(j["roi"], nlohmann::json({100, 70, 120, 100}));
-    EXPECT_FALSE(j["rectified_by_us"].get<bool>());  // calib.txt pairs are already rectified
-    expect_no_temporaries(out / "result");
+    EXPECT_EQ(j["rectified_by_us"].get<bool>(), resampled);
+    expect_no_temporaries(out);
 }
+
+INSTANTIATE_TEST_SUITE_P(Calibrations, SyntheticPlane,
+                         ::testing::Values("calib.txt", "rectified.yaml", "raw.yaml"),
+                         [](const ::testing::TestParamInfo<const char*>& info) {
+                             std::string name = info.param;
+                             for (char& c : name)
+                                 c = std::isalnum(c) ? c : '_';
+                             return name;
+                         });
 
 struct BadRun {
     const char* tag;
