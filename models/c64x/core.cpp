@@ -78,6 +78,23 @@ void C64xCore::switch_to(ExecContext* next) {
     }
 }
 
+void C64xCore::close_span(ExecContext& ctx, const sc_core::sc_time& now) {
+    if (now > ctx.span_start_) {
+        ctx.stats_.running_time += now - ctx.span_start_;
+        if (span_listener_)
+            span_listener_(ctx, ctx.span_start_, now);
+    }
+    ctx.span_start_ = now;
+}
+
+void C64xCore::set_activity(ExecContext& ctx, const std::string& activity) {
+    if (ctx.activity_ == activity)
+        return;
+    if (current_ == &ctx)
+        close_span(ctx, sc_core::sc_time_stamp());
+    ctx.activity_ = activity;
+}
+
 void C64xCore::wait_dispatch(ExecContext& ctx) {
     while (current_ != &ctx)
         sc_core::wait(ctx.wake_);

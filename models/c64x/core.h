@@ -55,6 +55,8 @@ public:
     ContextKind kind() const { return kind_; }
     bool ready() const { return ready_; }
     const ContextStats& stats() const { return stats_; }
+    // What the context is doing (e.g. the kernel name), for timeline spans; "" = unnamed.
+    const std::string& activity() const { return activity_; }
 
 private:
     friend class C64xCore;
@@ -70,6 +72,7 @@ private:
     sc_core::sc_event wake_;     // the context became the CPU owner
     sc_core::sc_event preempt_;  // the context lost the CPU while consuming
     sc_core::sc_time span_start_ = sc_core::SC_ZERO_TIME;
+    std::string activity_;
     ContextStats stats_;
 };
 
@@ -104,7 +107,12 @@ public:
     using DispatchCost = std::function<uint64_t(ExecContext& incoming)>;
     void set_dispatch_cost(DispatchCost cost) { dispatch_cost_ = std::move(cost); }
 
-    // One call per contiguous span a context owned the CPU (timeline writers).
+    // Labels what ctx does from now on; if it owns the CPU, its current span is closed first
+    // so every span carries one activity.
+    void set_activity(ExecContext& ctx, const std::string& activity);
+
+    // One call per contiguous span a context owned the CPU with one activity (timeline
+    // writers); ctx.activity() is the span's label during the call.
     using SpanListener =
         std::function<void(const ExecContext&, const sc_core::sc_time&, const sc_core::sc_time&)>;
     void set_span_listener(SpanListener listener) { span_listener_ = std::move(listener); }
@@ -150,6 +158,7 @@ public:
 private:
     void reschedule();
     void switch_to(ExecContext* next);
+    void close_span(ExecContext& ctx, const sc_core::sc_time& now);
     void try_take_interrupt();
     void invalidate_dmi(sc_dt::uint64 start, sc_dt::uint64 end);
     void account(ExecContext& ctx, uint64_t cycles, CycleKind kind);

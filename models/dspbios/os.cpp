@@ -154,6 +154,10 @@ void TaskContext::hwi_restore(bool enabled) {
     os_.core_.set_gie(enabled);
 }
 
+void TaskContext::set_activity(const std::string& activity) {
+    os_.core_.set_activity(thread_.exec_, activity);
+}
+
 uint32_t TaskContext::clk_gethtime() const {
     return os_.htime();
 }

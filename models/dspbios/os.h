@@ -192,6 +192,9 @@ public:
                                        unsigned length);
     uint8_t* dmi_pointer(uint64_t address, uint64_t length, bool for_write);
 
+    // Labels the following work in the CPU timeline (e.g. "sobel"); "" clears the label.
+    void set_activity(const std::string& activity);
+
     sc_core::sc_time now() const { return sc_core::sc_time_stamp(); }
     const std::string& name() const { return thread_.name(); }
     ContextKind kind() const { return thread_.kind(); }

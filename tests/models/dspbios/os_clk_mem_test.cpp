@@ -157,3 +157,53 @@ TEST(CoreMemory, UnboundCoreAnswersAddressErrors) {
 
 }  // namespace
 }  // namespace dm642
+
+namespace dm642 {
+namespace {
+
+using test::Bench;
+
+struct Span {
+    std::string who, what;
+    sc_core::sc_time begin, end;
+};
+
+TEST(CoreTimeline, SpansFollowOwnershipAndActivityLabels) {
+    Bench b;
+    std::vector<Span> spans;
+    b.core.set_span_listener(
+        [&](const ExecContext& ctx, const sc_core::sc_time& begin, const sc_core::sc_time& end) {
+            spans.push_back({ctx.name(), ctx.activity(), begin, end});
+        });
+    b.os.create_task("rt", 5, [&](TaskContext& c) {
+        c.set_activity("gauss");
+        c.consume(10000);
+        c.set_activity("sobel");
+        c.consume(20000);
+        c.set_activity("");
+    });
+    b.os.bind_hwi(4, "isr", [&](TaskContext& c) { c.consume(100); });
+    b.pulse_at(b.cycle(15000), irq_event::kExtInt4);
+    sc_core::sc_start(b.cycle(100000));
+    const uint64_t sw = b.p.tsk_switch_cycles;
+    const uint64_t isr = b.p.hwi_entry_cycles + 100 + b.p.hwi_exit_cycles;
+    ASSERT_EQ(spans.size(), 5u);
+    EXPECT_EQ(spans[0].who, "rt");
+    EXPECT_EQ(spans[0].what, "");
+    EXPECT_EQ(spans[0].end, b.cycle(sw));
+    EXPECT_EQ(spans[1].what, "gauss");
+    EXPECT_EQ(spans[1].end, b.cycle(sw + 10000));
+    EXPECT_EQ(spans[2].what, "sobel");
+    EXPECT_EQ(spans[2].end, b.cycle(15000));
+    EXPECT_EQ(spans[3].who, "isr");
+    EXPECT_EQ(spans[3].begin, b.cycle(15000));
+    EXPECT_EQ(spans[3].end, b.cycle(15000 + isr));
+    // The rest of sobel after the ISR, closed when the task clears its label.
+    EXPECT_EQ(spans[4].who, "rt");
+    EXPECT_EQ(spans[4].what, "sobel");
+    EXPECT_EQ(spans[4].begin, b.cycle(15000 + isr));
+    EXPECT_EQ(spans[4].end, b.cycle(sw + 30000 + isr));
+}
+
+}  // namespace
+}  // namespace dm642
