@@ -1,8 +1,7 @@
 // A 1 MiB EDMA copy SDRAM -> on-chip memory through a Bus and the EMIF/SDRAM model, against
-// the EMIF's closed-form stream formula (the one tests/models/emif/emif_stream_test.cpp and
-// docs/models/emif.md state) extended by what the EDMA adds per burst: the on-chip write and
-// the wait for the next ECLK edge before the next read. Two processes (with and without
-// refresh) so the refresh-free case can be checked exactly.
+// the EMIF's closed-form stream formula (docs/models/emif.md "Timing formula") extended by what the
+// EDMA adds per burst: the on-chip write and the wait for the next ECLK edge before the next read.
+// Two processes (with and without refresh) so the refresh-free case can be checked exactly.
 #include <gtest/gtest.h>
 
 #include <tlm_utils/simple_initiator_socket.h>
@@ -35,11 +34,13 @@ uint64_t emif_read_formula(const EmifConfig& c, uint64_t bytes, uint32_t burst) 
            (rows - first_rows) * (c.timing.trp + c.timing.trcd);
 }
 
-// One refresh's cost to a sequential stream (same source).
+// One refresh's cost to a sequential stream, docs/models/emif.md "Timing formula":
+// c = tRP + tRC + tRCD (b-1)/b - tRP (banks-1) - tRP/b, b = bursts per row.
 double refresh_cost(const EmifConfig& c, uint32_t burst) {
-    const double bursts_per_row = static_cast<double>(c.geometry.row_bytes()) / burst;
-    return c.timing.trc + c.timing.trcd * (bursts_per_row - 1) / bursts_per_row -
-           c.timing.trp / bursts_per_row;
+    const double b = static_cast<double>(c.geometry.row_bytes()) / burst;
+    const double banks = c.geometry.banks;
+    return c.timing.trp + c.timing.trc + c.timing.trcd * (b - 1) / b - c.timing.trp * (banks - 1) -
+           c.timing.trp / b;
 }
 
 // The pieces the board provides: the register sockets must be bound.
