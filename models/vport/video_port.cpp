@@ -55,6 +55,13 @@ VideoPort::VideoPort(sc_core::sc_module_name name, const ClockDomain& bus_clock,
     dont_initialize();
 }
 
+VideoPort::Settings VideoPort::Settings::from_config(const Config& config, unsigned port) {
+    Settings s;
+    s.port = port;
+    s.fifo_bytes = static_cast<uint32_t>(config.get_int("vp.fifo_bytes"));
+    return s;
+}
+
 void VideoPort::configure_fifos() {
     const uint32_t fifo_bytes = settings_.fifo_bytes;
     fifos_[idx(VpFifo::kY)].capacity = fifo_bytes / 2;

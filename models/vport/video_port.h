@@ -103,6 +103,8 @@ public:
     struct Settings {
         unsigned port = 0;           // 0..2: VP0..VP2 (names and events only)
         uint32_t fifo_bytes = 5120;  // vp.fifo_bytes; split Y:Cb:Cr = 2:1:1
+        // Reads vp.fifo_bytes.
+        static Settings from_config(const Config& config, unsigned port);
     };
 
     SC_HAS_PROCESS(VideoPort);
