@@ -212,6 +212,66 @@ StreamMissEstimate estimate_stream_misses(const CacheGeometry& l1, const CacheGe
     return e;
 }
 
+LevelMisses estimate_block_level_misses(const CacheGeometry& g, const BlockPattern& p) {
+    g.validate();
+    LevelMisses m;
+    if (p.rows == 0 || p.row_bytes == 0 || p.passes == 0 || p.access_bytes == 0)
+        return m;
+    const uint64_t line = g.line_bytes;
+    if (p.is_write && !g.write_allocate) {
+        // Every write access misses: one line per access (access_bytes divides the line).
+        const uint64_t per_pass = p.rows * ((p.row_bytes + p.access_bytes - 1) / p.access_bytes);
+        m.lines_per_pass = per_pass;
+        m.overflow_lines = per_pass;
+        m.misses = per_pass * p.passes;
+        return m;
+    }
+    // Rows are visited in address order, so a line shared by two rows is touched once per
+    // pass only if the rows are adjacent in the line sequence: dedupe against the last line.
+    std::vector<uint64_t> per_set(g.sets(), 0);
+    uint64_t prev = 0;
+    bool have_prev = false;
+    for (uint64_t r = 0; r < p.rows; ++r) {
+        const uint64_t start = p.base + r * p.pitch;
+        uint64_t first = start / line;
+        const uint64_t last = (start + p.row_bytes - 1) / line;
+        if (have_prev && first <= prev)
+            first = prev + 1;
+        for (uint64_t l = first; l <= last; ++l)
+            ++per_set[l % per_set.size()];
+        if (last >= first)
+            m.lines_per_pass += last - first + 1;
+        if (!have_prev || last > prev)
+            prev = last;
+        have_prev = true;
+    }
+    for (uint64_t c : per_set) {
+        if (c > g.ways)
+            m.overflow_lines += c;
+    }
+    m.misses = m.lines_per_pass + (p.passes - 1) * m.overflow_lines;
+    return m;
+}
+
+StreamMissEstimate estimate_block_misses(const CacheGeometry& l1, const CacheGeometry& l2,
+                                         const BlockPattern& pattern, bool l2_cached) {
+    StreamMissEstimate e;
+    const LevelMisses m1 = estimate_block_level_misses(l1, pattern);
+    e.l1d_misses = m1.misses;
+    e.lines_per_pass_l1 = m1.lines_per_pass;
+    e.l1_fits = m1.overflow_lines == 0;
+    if (!l2_cached || l2.size_bytes == 0 || m1.misses == 0) {
+        e.l2_fits = true;
+        return e;
+    }
+    const LevelMisses m2 = estimate_block_level_misses(l2, pattern);
+    e.lines_per_pass_l2 = m2.lines_per_pass;
+    e.l2_fits = m2.overflow_lines == 0;
+    const uint64_t later_passes = pattern.passes > 0 ? pattern.passes - 1 : 0;
+    e.l2_misses = m2.lines_per_pass + (e.l1_fits ? 0 : later_passes * m2.overflow_lines);
+    return e;
+}
+
 double stream_stall_cycles(const StreamMissEstimate& e, const MissPenalties& p) {
     return static_cast<double>(e.l1d_misses) * p.l1d_miss_cycles +
            static_cast<double>(e.l2_misses) * p.l2_miss_cycles;

@@ -109,6 +109,22 @@ LevelMisses estimate_level_misses(const CacheGeometry& g, const StreamPattern& p
 StreamMissEstimate estimate_stream_misses(const CacheGeometry& l1, const CacheGeometry& l2,
                                           const StreamPattern& pattern, bool l2_cached);
 
+// A 2-D block: `rows` rows of `row_bytes` each, `pitch` bytes apart (an image band or a
+// window swept over a frame), read or written in `access_bytes` units, `passes` times.
+// access_bytes must divide the line size and the rows must be access_bytes aligned.
+struct BlockPattern {
+    uint64_t base = 0;
+    uint64_t row_bytes = 0;
+    uint64_t rows = 0;
+    uint64_t pitch = 0;
+    uint32_t access_bytes = 1;
+    uint32_t passes = 1;
+    bool is_write = false;
+};
+LevelMisses estimate_block_level_misses(const CacheGeometry& g, const BlockPattern& pattern);
+StreamMissEstimate estimate_block_misses(const CacheGeometry& l1, const CacheGeometry& l2,
+                                         const BlockPattern& pattern, bool l2_cached);
+
 // Stall cycles of a stream from its misses: every L1D miss pays the L2 access
 // (l1d.miss_cycles); every L2 miss pays in addition its line fill (l2.miss_overhead_cycles +
 // the EMIF time of a 128-byte line, in CPU cycles). miss_penalties_from(Config) in

@@ -156,6 +156,64 @@ TEST(StreamEstimate, L2SramPatternHasNoL2Misses) {
     EXPECT_EQ(e.l1d_misses, 2u * 1563u);
 }
 
+// Replays a block pattern row by row in access_bytes units through L1D -> L2.
+Replay replay_block(const CacheGeometry& g1, const CacheGeometry& g2, const BlockPattern& p) {
+    CacheTags l1(g1), l2(g2);
+    for (uint32_t pass = 0; pass < p.passes; ++pass) {
+        for (uint64_t r = 0; r < p.rows; ++r) {
+            for (uint64_t x = 0; x < p.row_bytes; x += p.access_bytes) {
+                const uint64_t a = p.base + r * p.pitch + x;
+                const CacheAccessResult res = l1.access(a, p.is_write);
+                if (res.hit)
+                    continue;
+                if (res.writeback)
+                    l2.access(res.victim_line_address, true);
+                l2.access(a / g1.line_bytes * g1.line_bytes, p.is_write);
+            }
+        }
+    }
+    return {l1.stats().misses(), l2.stats().misses()};
+}
+
+struct BlockCase {
+    const char* name;
+    BlockPattern p;
+    uint32_t l2_kb;
+};
+void PrintTo(const BlockCase& c, std::ostream* os) {
+    *os << c.name;
+}
+
+class BlockEstimate : public ::testing::TestWithParam<BlockCase> {};
+
+TEST_P(BlockEstimate, MatchesTagReplay) {
+    const BlockCase& c = GetParam();
+    const CacheGeometry g1 = l1d_geometry();
+    const CacheGeometry g2 = l2_cache_geometry(c.l2_kb);
+    const Replay r = replay_block(g1, g2, c.p);
+    const StreamMissEstimate e = estimate_block_misses(g1, g2, c.p, true);
+    EXPECT_EQ(e.l1d_misses, r.l1) << c.name;
+    EXPECT_EQ(e.l2_misses, r.l2) << c.name;
+}
+
+// base, row_bytes, rows, pitch, access_bytes, passes, is_write
+INSTANTIATE_TEST_SUITE_P(
+    Patterns, BlockEstimate,
+    ::testing::Values(
+        // A 15-row band of a 360-wide 8-bit image: 5400 B, fits L1D.
+        BlockCase{"band_15_rows", {0x80000000, 360, 15, 360, 4, 4, false}, 64},
+        // A 16-byte-wide window column 64 rows down a 360-wide image (lines shared by rows).
+        BlockCase{"window_column", {0x80000000, 16, 64, 360, 8, 3, false}, 64},
+        // A whole 360x288 frame, two passes: overflows L1D and a 64 KiB L2.
+        BlockCase{"frame_twice", {0x80000000, 360, 288, 360, 8, 2, false}, 64},
+        // Rows of 256 B at a 4 KiB pitch: few L1 sets used, conflict misses.
+        BlockCase{"pitch_4k", {0x80000000, 256, 40, 4096, 8, 3, false}, 32},
+        // Three 64-byte rows 8 KiB apart: exactly ways + 1 lines in one L1D set.
+        BlockCase{"three_in_one_set", {0x80000000, 64, 3, 8192, 8, 3, false}, 64},
+        // Writing a band: L1D never allocates, the L2 does.
+        BlockCase{"write_band", {0x80000000, 720, 20, 720, 4, 2, true}, 32}),
+    [](const ::testing::TestParamInfo<BlockCase>& info) { return std::string(info.param.name); });
+
 TEST(StreamEstimate, StallCyclesWeighTheMisses) {
     StreamMissEstimate e;
     e.l1d_misses = 100;
