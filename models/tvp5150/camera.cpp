@@ -34,6 +34,15 @@ CameraTiming camera_timing_from(const Config& config, bool right) {
 Tvp5150Camera::Tvp5150Camera(sc_core::sc_module_name name, CameraTiming timing,
                              FrameProvider frames)
     : sc_core::sc_module(name), timing_(std::move(timing)), frames_(std::move(frames)) {
+    init();
+}
+
+Tvp5150Camera::Tvp5150Camera(sc_core::sc_module_name name, CameraTiming timing, RawProvider raw)
+    : sc_core::sc_module(name), timing_(std::move(timing)), raw_(std::move(raw)) {
+    init();
+}
+
+void Tvp5150Camera::init() {
     line_bytes_.resize(bt656::kLineBytes);
     SC_METHOD(emit_line);
     sensitive << line_event_;
@@ -73,10 +82,16 @@ bool Tvp5150Camera::load_frame() {
         ++stats_.frames_dropped;
         return true;
     }
-    const cv::Mat image = frames_ ? frames_(frame_) : cv::Mat();
-    if (image.empty())
-        return false;
-    picture_ = fit_to_pal(image, &fit_);
+    if (raw_) {
+        raw_frame_ = raw_(frame_);
+        if (raw_frame_.empty())
+            return false;
+    } else {
+        const cv::Mat image = frames_ ? frames_(frame_) : cv::Mat();
+        if (image.empty())
+            return false;
+        picture_ = fit_to_pal(image, &fit_);
+    }
     frame_valid_ = true;
     ++stats_.frames_delivered;
     stats_.frame_start_times.push_back(clock_.time_of_cycle(frame_start_));
@@ -84,9 +99,18 @@ bool Tvp5150Camera::load_frame() {
 }
 
 void Tvp5150Camera::emit_line() {
-    if (frame_valid_) {
-        line_bytes_.resize(bt656::kLineBytes);
-        bt656::encode_line(picture_, line_, line_bytes_.data());
+    const size_t raw_begin = static_cast<size_t>(line_ - 1) * bt656::kLineBytes;
+    if (frame_valid_ && raw_ && raw_begin >= raw_frame_.size()) {
+        line_ = bt656::kLinesPerFrame;  // the capture ended early: rest of the slot silent
+    } else if (frame_valid_) {
+        if (raw_) {
+            const size_t n = std::min(bt656::kLineBytes, raw_frame_.size() - raw_begin);
+            line_bytes_.assign(raw_frame_.begin() + static_cast<long>(raw_begin),
+                               raw_frame_.begin() + static_cast<long>(raw_begin + n));
+        } else {
+            line_bytes_.resize(bt656::kLineBytes);
+            bt656::encode_line(picture_, line_, line_bytes_.data());
+        }
         if (filter_)
             filter_(frame_, line_, line_bytes_);
         ++stats_.lines_emitted;

@@ -51,8 +51,14 @@ public:
     static constexpr uint64_t kByteClockHz = 27'000'000;
     static constexpr uint64_t kFrameCycles = bt656::kLineBytes * bt656::kLinesPerFrame;
 
+    // A raw BT.656 capture: the bytes of one frame slot, starting at line 1. They are sent
+    // as is in 1728-byte lines (a short last line is sent short; a slot with fewer than 625
+    // lines stays silent for the rest); an empty vector ends the stream.
+    using RawProvider = std::function<std::vector<uint8_t>(uint64_t frame_index)>;
+
     SC_HAS_PROCESS(Tvp5150Camera);
     Tvp5150Camera(sc_core::sc_module_name name, CameraTiming timing, FrameProvider frames);
+    Tvp5150Camera(sc_core::sc_module_name name, CameraTiming timing, RawProvider raw);
 
     void bind(Bt656Sink& sink) { sink_ = &sink; }
     void set_line_filter(LineFilter filter) { filter_ = std::move(filter); }
@@ -73,12 +79,15 @@ public:
     const PalFit& last_fit() const { return fit_; }
 
 private:
+    void init();
     void emit_line();
     bool load_frame();
     uint64_t jitter_of(uint64_t k) const;
 
     CameraTiming timing_;
     FrameProvider frames_;
+    RawProvider raw_;
+    std::vector<uint8_t> raw_frame_;
     LineFilter filter_;
     Bt656Sink* sink_ = nullptr;
     ClockDomain clock_{"camera_byte_clock", kByteClockHz};

@@ -3,3 +3,5 @@ dm642_add_gtest(test_vport_overrun SOURCES test_vport_overrun.cpp LIBS dm642_mod
                 TIMEOUT 60)
 dm642_add_gtest(test_vport_stereo SOURCES test_vport_stereo.cpp LIBS dm642_model_vport
                 TIMEOUT 300)
+dm642_add_gtest(test_vport_raw_sync SOURCES test_vport_raw_sync.cpp LIBS dm642_model_vport
+                TIMEOUT 60)
