@@ -109,52 +109,63 @@ bool choose_disparity(const T* cost, int n, const MatchParams& p, float& dispari
 // check against the brute-force reference.
 bool choose_disparity_sse2(const int16_t* cost, int n, const MatchParams& p, float& disparity,
                            int32_t& best_cost) {
+    constexpr int kMaxVectors = 8;  // 64 lanes: one bit each in a uint64_t
     const int nv = (n + 7) / 8;
-    const int last = nv - 1;
-    // Lanes of the last vector at or beyond n read padding: force them to the largest value.
+    if (nv > kMaxVectors)
+        return choose_disparity(cost, n, p, disparity, best_cost);
+    // Lanes at or beyond n read padding: force them to the largest value (and pad the vector
+    // list to an even count with all-largest vectors, so they pack in pairs).
     const __m128i lane = _mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7);
-    const __m128i tail_valid =
-        _mm_cmpgt_epi16(_mm_set1_epi16(static_cast<int16_t>(n - 8 * last)), lane);
     const __m128i big = _mm_set1_epi16(std::numeric_limits<int16_t>::max());
-    auto load = [&](int j) {
-        const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(cost + 8 * j));
-        if (j != last)
-            return v;
-        return _mm_or_si128(_mm_and_si128(tail_valid, v), _mm_andnot_si128(tail_valid, big));
-    };
-    __m128i mn = load(last);
-    for (int j = 0; j < last; ++j)
-        mn = _mm_min_epi16(mn, load(j));
+    __m128i v[kMaxVectors];
+    for (int j = 0; j < nv; ++j)
+        v[j] = _mm_loadu_si128(reinterpret_cast<const __m128i*>(cost + 8 * j));
+    const __m128i tail_valid =
+        _mm_cmpgt_epi16(_mm_set1_epi16(static_cast<int16_t>(n - 8 * (nv - 1))), lane);
+    v[nv - 1] =
+        _mm_or_si128(_mm_and_si128(tail_valid, v[nv - 1]), _mm_andnot_si128(tail_valid, big));
+    const int np = (nv + 1) / 2;
+    if (nv % 2 != 0)
+        v[nv] = big;
+    __m128i mn = v[0];
+    for (int j = 1; j < nv; ++j)
+        mn = _mm_min_epi16(mn, v[j]);
     mn = _mm_min_epi16(mn, _mm_shuffle_epi32(mn, _MM_SHUFFLE(1, 0, 3, 2)));
     mn = _mm_min_epi16(mn, _mm_shuffle_epi32(mn, _MM_SHUFFLE(2, 3, 0, 1)));
     mn = _mm_min_epi16(mn, _mm_shufflelo_epi16(_mm_shufflehi_epi16(mn, 0xB1), 0xB1));
     const int16_t m = static_cast<int16_t>(_mm_cvtsi128_si32(mn));
-    int best = 0;
-    for (int j = 0; j < nv; ++j) {
-        // A padding lane equals m only if m == max; then it comes after the real one.
-        const int bits = _mm_movemask_epi8(_mm_cmpeq_epi16(load(j), mn));
-        if (bits != 0) {
-            best = 8 * j + __builtin_ctz(static_cast<unsigned>(bits)) / 2;
-            break;
-        }
+    // One bit per lane: packs turns two 16-bit masks into 16 bytes, movemask into 16 bits.
+    uint64_t equal = 0;
+    for (int q = 0; q < np; ++q) {
+        const __m128i e =
+            _mm_packs_epi16(_mm_cmpeq_epi16(v[2 * q], mn), _mm_cmpeq_epi16(v[2 * q + 1], mn));
+        equal |= static_cast<uint64_t>(static_cast<unsigned>(_mm_movemask_epi8(e))) << (16 * q);
     }
+    // A padding lane equals m only if m is the largest value; real lanes come first anyway.
+    const int best = __builtin_ctzll(equal);
     if (p.uniqueness_pct > 0) {
         const int64_t limit = static_cast<int64_t>(m) * (100 + p.uniqueness_pct) / 100;
         const int16_t lim = static_cast<int16_t>(std::min<int64_t>(limit, 32767));
         const __m128i limv = _mm_set1_epi16(lim);
-        for (int j = 0; j < nv; ++j) {
-            __m128i le = _mm_cmpgt_epi16(
-                _mm_loadu_si128(reinterpret_cast<const __m128i*>(cost + 8 * j)), limv);
-            le = _mm_andnot_si128(le, j == last ? tail_valid : _mm_set1_epi16(-1));
-            unsigned bits = static_cast<unsigned>(_mm_movemask_epi8(le));
-            // best - 1 .. best + 1 may be close to the minimum: two mask bits per lane.
-            for (int k = best - 1; k <= best + 1; ++k) {
-                if (k >= 8 * j && k < 8 * j + 8)
-                    bits &= ~(3u << (2 * (k - 8 * j)));
-            }
-            if (bits != 0)
-                return false;
+        uint64_t close = 0;
+        for (int q = 0; q < np; ++q) {
+            const __m128i gt = _mm_packs_epi16(_mm_cmpgt_epi16(v[2 * q], limv),
+                                               _mm_cmpgt_epi16(v[2 * q + 1], limv));
+            close |= static_cast<uint64_t>(static_cast<unsigned>(_mm_movemask_epi8(gt)) ^ 0xFFFFu)
+                     << (16 * q);
         }
+        // Only lanes < n count (padding lanes hold the largest value, which is <= lim only when
+        // lim is the largest value too).
+        if (n < 64)
+            close &= (uint64_t{1} << n) - 1;
+        // best - 1 .. best + 1 may be close to the minimum; any other close lane is a rival.
+        uint64_t near = uint64_t{1} << best;
+        if (best > 0)
+            near |= uint64_t{1} << (best - 1);
+        if (best < 63)
+            near |= uint64_t{1} << (best + 1);
+        if ((close & ~near) != 0)
+            return false;
     }
     disparity = static_cast<float>(p.min_disparity + best);
     if (p.subpixel && best > 0 && best < n - 1) {
@@ -205,7 +216,7 @@ MatchStats match_fast(const cv::Mat& ref, const cv::Mat& other, const cv::Mat& m
     if (w < p.window || h < p.window)
         return stats;
     const int nd = p.max_disparity - p.min_disparity + 1;
-    const int dp = (nd + 7) / 8 * 8;
+    const int dp = (nd + 15) / 16 * 16;
     const int lp = w + p.max_disparity + dp;
     const bool left_ref = reference == MatchReference::kLeft;
 
