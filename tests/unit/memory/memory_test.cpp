@@ -19,7 +19,7 @@ void setup(tlm::tlm_generic_payload& tx, tlm::tlm_command cmd, uint64_t addr, ui
     tx.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
 }
 
-TEST(Memory, WriteThenReadRoundTripsAndAnnotatesLatency) {
+TEST(GenericMemory, WriteThenReadRoundTripsAndAnnotatesLatency) {
     const ClockDomain clk("clk", 100'000'000);  // 10 ns cycles
     Memory mem("mem", 4096, clk, MemoryTiming{3, 2, 8});
     std::vector<uint8_t> out(64), in(64);
@@ -43,7 +43,7 @@ TEST(Memory, WriteThenReadRoundTripsAndAnnotatesLatency) {
     EXPECT_EQ(mem.stats().bytes_written, 64u);
 }
 
-TEST(Memory, OutOfRangeIsAnAddressErrorAndCostsNothing) {
+TEST(GenericMemory, OutOfRangeIsAnAddressErrorAndCostsNothing) {
     const ClockDomain clk("clk", 100'000'000);
     Memory mem("mem", 256, clk);
     uint8_t buf[16] = {};
@@ -60,7 +60,7 @@ TEST(Memory, OutOfRangeIsAnAddressErrorAndCostsNothing) {
     EXPECT_EQ(mem.stats().errors, 2u);
 }
 
-TEST(Memory, StreamingWidthShorterThanLengthIsABurstError) {
+TEST(GenericMemory, StreamingWidthShorterThanLengthIsABurstError) {
     const ClockDomain clk("clk", 100'000'000);
     Memory mem("mem", 256, clk);
     uint8_t buf[16] = {};
@@ -72,7 +72,7 @@ TEST(Memory, StreamingWidthShorterThanLengthIsABurstError) {
     EXPECT_EQ(tx.get_response_status(), tlm::TLM_BURST_ERROR_RESPONSE);
 }
 
-TEST(Memory, ByteEnablesMaskTheWrite) {
+TEST(GenericMemory, ByteEnablesMaskTheWrite) {
     const ClockDomain clk("clk", 100'000'000);
     Memory mem("mem", 64, clk);
     const uint8_t init[4] = {1, 2, 3, 4};
@@ -94,7 +94,7 @@ TEST(Memory, ByteEnablesMaskTheWrite) {
     EXPECT_EQ(got[3], 4);
 }
 
-TEST(Memory, DebugAccessLeavesStatisticsAlone) {
+TEST(GenericMemory, DebugAccessLeavesStatisticsAlone) {
     const ClockDomain clk("clk", 100'000'000);
     Memory mem("mem", 64, clk);
     uint8_t buf[8] = {5, 6, 7, 8, 9, 10, 11, 12};
@@ -110,7 +110,7 @@ TEST(Memory, DebugAccessLeavesStatisticsAlone) {
     EXPECT_EQ(mem.transport_dbg(bad), 0u);
 }
 
-TEST(Memory, DmiCoversTheWholeArrayWithTheConfiguredLatency) {
+TEST(GenericMemory, DmiCoversTheWholeArrayWithTheConfiguredLatency) {
     const ClockDomain clk("clk", 100'000'000);
     Memory mem("mem", 1024, clk, MemoryTiming{4, 2, 0});
     tlm::tlm_generic_payload tx;
@@ -127,7 +127,7 @@ TEST(Memory, DmiCoversTheWholeArrayWithTheConfiguredLatency) {
     EXPECT_FALSE(mem.get_direct_mem_ptr(tx, dmi));
 }
 
-TEST(Memory, IgnoreCommandIsAcceptedOtherCommandsChecked) {
+TEST(GenericMemory, IgnoreCommandIsAcceptedOtherCommandsChecked) {
     const ClockDomain clk("clk", 100'000'000);
     Memory mem("mem", 64, clk);
     uint8_t buf[4] = {};
