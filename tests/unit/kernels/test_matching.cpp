@@ -89,6 +89,15 @@ TEST(Matching, FastEqualsReferenceOnRandomImagesDense) {
     p.uniqueness_pct = 15;
     p.min_disparity = 3;
     expect_fast_equals_reference(l, r, cv::Mat(), p);
+    // 64 disparities fill the SSE2 selection's lane mask exactly; 71 take the generic path.
+    const cv::Mat wl = random_image(110, 12, 255, 13);
+    const cv::Mat wr = random_image(110, 12, 255, 14);
+    p.min_disparity = 0;
+    for (int max_d : {63, 70}) {
+        SCOPED_TRACE(max_d);
+        p.max_disparity = max_d;
+        expect_fast_equals_reference(wl, wr, cv::Mat(), p);
+    }
 }
 
 TEST(Matching, FastEqualsReferenceAtEverySumWidth) {
