@@ -78,28 +78,108 @@ void check_kernel(const GaussianKernel& k) {
 
 namespace {
 
-// Horizontal pass of one row: t = sum of taps x pixels, unrounded Q(shift) in 16 bits.
-void horizontal_row(const uint8_t* s, int w, const std::vector<uint16_t>& taps,
-                    std::vector<uint8_t>& pad, uint16_t* t) {
-    const int r = static_cast<int>(taps.size()) - 1;
-    std::copy(s, s + w, pad.begin() + r);
-    for (int i = 1; i <= r; ++i) {
-        pad[r - i] = s[reflect_101(-i, w)];
-        pad[r + w - 1 + i] = s[reflect_101(w - 1 + i, w)];
-    }
-    const uint8_t* c = pad.data() + r;
-    const uint16_t t0 = taps[0];
-    for (int x = 0; x < w; ++x)
-        t[x] = static_cast<uint16_t>(t0 * c[x]);
-    // A symmetric pair first adds its two pixels (<= 510) and multiplies once; no partial sum
-    // can exceed the final one, 255 << shift <= 65280.
-    for (int k = 1; k <= r; ++k) {
-        const uint16_t tk = taps[k];
-        const uint8_t* lo = c - k;
-        const uint8_t* hi = c + k;
+// Horizontal pass of one padded row c (c[-r..w-1+r] valid): t = sum of taps x pixels,
+// unrounded Q(shift) in 16 bits. A symmetric pair first adds its two pixels (<= 510) and
+// multiplies once; no partial sum can exceed the final one, 255 << shift <= 65280.
+// R > 0 fixes the radius at compile time, so the tap loop unrolls into the pixel loop and
+// each output is written once; R == 0 is the any-radius version (tap-outer loops).
+template <int R>
+void horizontal_row(const uint8_t* __restrict c, int w, int r, const uint16_t* __restrict taps,
+                    uint16_t* __restrict t) {
+    if constexpr (R > 0) {
+        uint16_t tk[R + 1];
+        for (int k = 0; k <= R; ++k)
+            tk[k] = taps[k];
         for (int x = 0; x < w; ++x) {
-            t[x] = static_cast<uint16_t>(t[x] + tk * static_cast<uint16_t>(lo[x] + hi[x]));
+            uint16_t acc = static_cast<uint16_t>(tk[0] * c[x]);
+            for (int k = 1; k <= R; ++k)
+                acc =
+                    static_cast<uint16_t>(acc + tk[k] * static_cast<uint16_t>(c[x - k] + c[x + k]));
+            t[x] = acc;
         }
+    } else {
+        const uint16_t t0 = taps[0];
+        for (int x = 0; x < w; ++x)
+            t[x] = static_cast<uint16_t>(t0 * c[x]);
+        for (int k = 1; k <= r; ++k) {
+            const uint16_t tk = taps[k];
+            const uint8_t* lo = c - k;
+            const uint8_t* hi = c + k;
+            for (int x = 0; x < w; ++x)
+                t[x] = static_cast<uint16_t>(t[x] + tk * static_cast<uint16_t>(lo[x] + hi[x]));
+        }
+    }
+}
+
+// Vertical pass of one output row from the 2r+1 horizontal rows around it (rows[r] is the
+// centre): 32-bit sums, one rounding. R as for horizontal_row; acc is scratch for R == 0.
+template <int R>
+void vertical_row(const uint16_t* const* rows, int w, int r, const uint16_t* taps, uint32_t half,
+                  int shift, uint32_t* __restrict acc, uint8_t* __restrict d) {
+    if constexpr (R > 0) {
+        uint32_t tk[R + 1];
+        for (int k = 0; k <= R; ++k)
+            tk[k] = taps[k];
+        const uint16_t* __restrict row[2 * R + 1];
+        for (int i = 0; i <= 2 * R; ++i)
+            row[i] = rows[i];
+        for (int x = 0; x < w; ++x) {
+            uint32_t a = half + tk[0] * row[R][x];
+            for (int k = 1; k <= R; ++k)
+                a += tk[k] * (uint32_t{row[R - k][x]} + row[R + k][x]);
+            // At most 255 << shift plus the rounding half, so no clamp is needed.
+            d[x] = static_cast<uint8_t>(a >> shift);
+        }
+    } else {
+        const uint16_t* c = rows[r];
+        const uint32_t t0 = taps[0];
+        for (int x = 0; x < w; ++x)
+            acc[x] = half + t0 * c[x];
+        for (int k = 1; k <= r; ++k) {
+            const uint32_t tk = taps[k];
+            const uint16_t* lo = rows[r - k];
+            const uint16_t* hi = rows[r + k];
+            for (int x = 0; x < w; ++x)
+                acc[x] += tk * (uint32_t{lo[x]} + hi[x]);
+        }
+        for (int x = 0; x < w; ++x)
+            d[x] = static_cast<uint8_t>(acc[x] >> shift);
+    }
+}
+
+template <int R>
+void blur(const cv::Mat& src, cv::Mat& dst, const std::vector<uint16_t>& taps, int shift) {
+    const int w = src.cols;
+    const int h = src.rows;
+    const int r = static_cast<int>(taps.size()) - 1;
+    // The horizontal results live in a ring of 2r+1 rows (what a DSP keeps in on-chip memory):
+    // output row y needs exactly the rows y-r..y+r, reflected into the image, and every
+    // reflected index lies in that same window, so distinct rows never share a slot. Source
+    // row j is consumed before output row j - r is written, which is what makes dst == src
+    // (in place) safe.
+    const int ring = 2 * r + 1;
+    std::vector<uint16_t> tmp(static_cast<size_t>(ring) * w);
+    std::vector<uint8_t> pad(w + 2 * r);
+    auto slot = [&](int row) { return tmp.data() + static_cast<size_t>(row % ring) * w; };
+    const int out_shift = 2 * shift;
+    const uint32_t half = out_shift > 0 ? (uint32_t{1} << (out_shift - 1)) : 0;
+    std::vector<uint32_t> acc(w);
+    std::vector<const uint16_t*> rows(ring);
+    int done = 0;  // horizontal rows computed so far
+    for (int y = 0; y < h; ++y) {
+        for (; done <= std::min(y + r, h - 1); ++done) {
+            const uint8_t* s = src.ptr<uint8_t>(done);
+            std::copy(s, s + w, pad.begin() + r);
+            for (int i = 1; i <= r; ++i) {
+                pad[r - i] = s[reflect_101(-i, w)];
+                pad[r + w - 1 + i] = s[reflect_101(w - 1 + i, w)];
+            }
+            horizontal_row<R>(pad.data() + r, w, r, taps.data(), slot(done));
+        }
+        for (int i = -r; i <= r; ++i)
+            rows[r + i] = slot(reflect_101(y + i, h));
+        vertical_row<R>(rows.data(), w, r, taps.data(), half, out_shift, acc.data(),
+                        dst.ptr<uint8_t>(y));
     }
 }
 
@@ -120,44 +200,23 @@ void gaussian_blur(const cv::Mat& src_in, cv::Mat& dst, const GaussianKernel& ke
     for (int k = 0; k <= r; ++k)
         taps[k] = static_cast<uint16_t>(kernel.taps[r + k]);
 
-    // The horizontal results live in a ring of 2r+1 rows (what a DSP keeps in on-chip memory):
-    // output row y needs exactly the rows y-r..y+r, reflected into the image, and every
-    // reflected index lies in that same window, so distinct rows never share a slot. Source
-    // row j is consumed before output row j - r is written, which is what makes dst == src
-    // (in place) safe.
-    const int ring = 2 * r + 1;
-    std::vector<uint16_t> tmp(static_cast<size_t>(ring) * w);
-    std::vector<uint8_t> pad(w + 2 * r);
-    auto slot = [&](int row) { return tmp.data() + static_cast<size_t>(row % ring) * w; };
-
     dst.create(h, w, CV_8UC1);
-    const int out_shift = 2 * kernel.shift;
-    const uint32_t half = out_shift > 0 ? (uint32_t{1} << (out_shift - 1)) : 0;
-    std::vector<uint32_t> acc(w);
-    std::vector<const uint16_t*> rows(ring);
-    int done = 0;  // horizontal rows computed so far
-    for (int y = 0; y < h; ++y) {
-        for (; done <= std::min(y + r, h - 1); ++done) {
-            horizontal_row(src.ptr<uint8_t>(done), w, taps, pad, slot(done));
-        }
-        for (int i = -r; i <= r; ++i)
-            rows[r + i] = slot(reflect_101(y + i, h));
-        const uint16_t* c = rows[r];
-        const uint32_t t0 = taps[0];
-        uint32_t* a = acc.data();
-        for (int x = 0; x < w; ++x)
-            a[x] = half + t0 * c[x];
-        for (int k = 1; k <= r; ++k) {
-            const uint32_t tk = taps[k];
-            const uint16_t* lo = rows[r - k];
-            const uint16_t* hi = rows[r + k];
-            for (int x = 0; x < w; ++x)
-                a[x] += tk * (uint32_t{lo[x]} + hi[x]);
-        }
-        uint8_t* d = dst.ptr<uint8_t>(y);
-        // The sum is at most 255 << out_shift plus the rounding half, so no clamp is needed.
-        for (int x = 0; x < w; ++x)
-            d[x] = static_cast<uint8_t>(a[x] >> out_shift);
+    switch (r) {
+        case 1:
+            blur<1>(src, dst, taps, kernel.shift);
+            break;
+        case 2:
+            blur<2>(src, dst, taps, kernel.shift);
+            break;
+        case 3:
+            blur<3>(src, dst, taps, kernel.shift);
+            break;
+        case 4:
+            blur<4>(src, dst, taps, kernel.shift);
+            break;
+        default:
+            blur<0>(src, dst, taps, kernel.shift);
+            break;
     }
 }
 
