@@ -114,6 +114,12 @@ TEST(EmifData, ReadWriteTimelineAndStatistics) {
     EXPECT_EQ(l2.bytes_read, 128u);
     EXPECT_EQ(l2.busy_cycles, 19u);
     EXPECT_EQ(l2.latency_max_cycles, 37u);  // 18 cycles queueing + 19 service
+    const nlohmann::json j = emif.stats_json();
+    EXPECT_EQ(j["masters"]["cpu"]["bytes_written"], 128);
+    EXPECT_EQ(j["masters"]["l2"]["max_latency_cycles"], 37);
+    EXPECT_FALSE(j["masters"].contains("edma"));
+    EXPECT_EQ(j["sdram"]["row_idle"], 1);
+    EXPECT_EQ(j["sdram"]["row_hits"], 1);
 }
 
 TEST(EmifData, LongAccessIsSplitIntoBursts) {
