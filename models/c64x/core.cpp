@@ -148,6 +148,11 @@ uint64_t C64xCore::idle_cycles() const {
     return now > busy_cycles_ ? now - busy_cycles_ : 0;
 }
 
+double C64xCore::load() const {
+    const uint64_t now = cpu_clock_.cycle_at(sc_core::sc_time_stamp());
+    return now == 0 ? 0.0 : static_cast<double>(busy_cycles_) / static_cast<double>(now);
+}
+
 // --- Interrupts -------------------------------------------------------------------------
 
 void C64xCore::raise_interrupt(unsigned cpu_int) {

@@ -152,6 +152,8 @@ public:
     // CPU cycles with no context owning the CPU (the DSP/BIOS idle loop), up to now.
     uint64_t idle_cycles() const;
     uint64_t busy_cycles() const { return busy_cycles_; }
+    // Share of the CPU cycles so far spent by contexts (report.json cpu_load); 0 at t = 0.
+    double load() const;
     // Times the CPU fell idle (no ready context); the OS charges a switch back from idle.
     uint64_t idle_entries() const { return idle_entries_; }
 

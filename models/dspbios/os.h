@@ -223,6 +223,9 @@ public:
     Swi& create_swi(const std::string& name, int priority, ThreadBody body);    // 0..14
     // HWI bound to CPU interrupt 4..15 (or 1, the NMI); enables its IER bit.
     Hwi& bind_hwi(unsigned cpu_int, const std::string& name, ThreadBody body);
+    Hwi& bind_hwi(unsigned cpu_int, ThreadBody body) {
+        return bind_hwi(cpu_int, "hwi" + std::to_string(cpu_int), std::move(body));
+    }
     Semaphore& create_semaphore(const std::string& name, uint32_t initial_count = 0);
     Mailbox& create_mailbox(const std::string& name, size_t message_bytes, size_t capacity);
     // Functions run by the CLK HWI on every tick (DSP/BIOS CLK objects).

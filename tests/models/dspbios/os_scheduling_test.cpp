@@ -18,6 +18,9 @@ TEST(OsScheduling, TaskAloneFinishesAfterItsCyclesAndOneSwitch) {
     });
     sc_core::sc_start(b.cycle(200000));
     EXPECT_EQ(finish, b.cycle(b.p.tsk_switch_cycles + 100000));
+    // 200 000 cycles simulated, busy for the switch and the work, idle for the rest.
+    EXPECT_DOUBLE_EQ(b.core.load(), (b.p.tsk_switch_cycles + 100000) / 200000.0);
+    EXPECT_EQ(b.core.idle_cycles(), 200000 - b.p.tsk_switch_cycles - 100000);
 }
 
 TEST(OsScheduling, HwiPreemptsTaskMidConsumeAndDelaysItByExactlyTheIsr) {
@@ -27,7 +30,7 @@ TEST(OsScheduling, HwiPreemptsTaskMidConsumeAndDelaysItByExactlyTheIsr) {
         c.consume(100000);
         finish = c.now();
     });
-    Hwi& hwi = b.os.bind_hwi(4, "isr", [&](TaskContext& c) {
+    Hwi& hwi = b.os.bind_hwi(4, [&](TaskContext& c) {
         isr_body = c.now();
         c.consume(1000);
     });
@@ -42,6 +45,7 @@ TEST(OsScheduling, HwiPreemptsTaskMidConsumeAndDelaysItByExactlyTheIsr) {
     EXPECT_EQ(hwi.stats().cpu_cycles, 1000u);
     EXPECT_EQ(hwi.stats().overhead_cycles, b.p.hwi_entry_cycles + b.p.hwi_exit_cycles);
     EXPECT_EQ(hwi.runs(), 1u);
+    EXPECT_EQ(hwi.name(), "hwi4");
     EXPECT_EQ(b.os.task_switches(), 1u) << "returning from the HWI is no task switch";
 }
 
