@@ -13,7 +13,7 @@ struct CpuLog : CpuInterruptInput {
     void raise_interrupt(unsigned cpu_int) override { raised.push_back(cpu_int); }
 };
 
-class Selector : public ::testing::Test {
+class InterruptSelectorRegs : public ::testing::Test {
 protected:
     ClockDomain cpu{"cpu", 600'000'000};
     InterruptSelector intc{sc_core::sc_gen_unique_name("intc"), cpu};
@@ -34,7 +34,7 @@ protected:
     }
 };
 
-TEST_F(Selector, ResetMappingFollowsTheCslDefaults) {
+TEST_F(InterruptSelectorRegs, ResetMappingFollowsTheCslDefaults) {
     const int expected[12] = {4, 5, 6, 7, 8, 9, 3, 10, 11, 0, 1, 2};  // INT4..INT15
     for (unsigned n = 4; n <= 15; ++n)
         EXPECT_EQ(intc.selected_event(n), expected[n - 4]) << n;
@@ -48,13 +48,13 @@ TEST_F(Selector, ResetMappingFollowsTheCslDefaults) {
     EXPECT_EQ(muxl, 0x250718A4u);
 }
 
-TEST_F(Selector, DefaultRoutingTint0ReachesInt14AndEdmaIntInt8) {
+TEST_F(InterruptSelectorRegs, DefaultRoutingTint0ReachesInt14AndEdmaIntInt8) {
     intc.on_event(irq_event::kTint0);
     intc.on_event(irq_event::kEdmaInt);
     EXPECT_EQ(log.raised, (std::vector<unsigned>{14, 8}));
 }
 
-TEST_F(Selector, MuxWriteRemapsAnEvent) {
+TEST_F(InterruptSelectorRegs, MuxWriteRemapsAnEvent) {
     // IRQ_map(IRQ_EVT_VINT0, 12): INTSEL12 is MUXH bits 14:10.
     uint32_t muxh = (InterruptSelector::kMuxhReset & ~(0x1Fu << 10)) | (irq_event::kVint0 << 10);
     ASSERT_EQ(access(tlm::TLM_WRITE_COMMAND, InterruptSelector::kMuxhOffset, muxh),
@@ -67,14 +67,14 @@ TEST_F(Selector, MuxWriteRemapsAnEvent) {
     EXPECT_EQ(intc.selector_stats().events_unrouted, 1u);
 }
 
-TEST_F(Selector, OneEventMayFeedTwoInterrupts) {
+TEST_F(InterruptSelectorRegs, OneEventMayFeedTwoInterrupts) {
     intc.map(irq_event::kTint2, 4);
     intc.map(irq_event::kTint2, 9);
     intc.on_event(irq_event::kTint2);
     EXPECT_EQ(log.raised, (std::vector<unsigned>{4, 9}));
 }
 
-TEST_F(Selector, ReservedBitsReadZero) {
+TEST_F(InterruptSelectorRegs, ReservedBitsReadZero) {
     uint32_t all = 0xFFFFFFFFu;
     ASSERT_EQ(access(tlm::TLM_WRITE_COMMAND, InterruptSelector::kMuxlOffset, all),
               tlm::TLM_OK_RESPONSE);
@@ -87,7 +87,7 @@ TEST_F(Selector, ReservedBitsReadZero) {
     EXPECT_EQ(back, 0xFu);
 }
 
-TEST_F(Selector, InvalidAndUnroutedEventsAreCountedNotRaised) {
+TEST_F(InterruptSelectorRegs, InvalidAndUnroutedEventsAreCountedNotRaised) {
     intc.on_event(40);
     intc.on_event(irq_event::kVint1);  // not selected at reset
     EXPECT_TRUE(log.raised.empty());
@@ -96,7 +96,7 @@ TEST_F(Selector, InvalidAndUnroutedEventsAreCountedNotRaised) {
     EXPECT_EQ(intc.selector_stats().events_in, 2u);
 }
 
-TEST_F(Selector, BadAccessesGetTlmErrors) {
+TEST_F(InterruptSelectorRegs, BadAccessesGetTlmErrors) {
     uint32_t v = 0;
     EXPECT_EQ(access(tlm::TLM_READ_COMMAND, 0xC, v), tlm::TLM_ADDRESS_ERROR_RESPONSE);
     EXPECT_EQ(access(tlm::TLM_READ_COMMAND, InterruptSelector::kWindowBytes, v),
