@@ -534,11 +534,15 @@ void Edma::tc_thread() {
             // that arrived meanwhile goes first.
             wait(clock().delay_for(sc_time_stamp(), config_.tr_latency_cycles));
             r->started = true;
+            continue;
+        }
+        if (r->bursts == 0) {
+            // The first read is issued now (a more urgent TR may have run after the set-up).
             r->start_time = sc_time_stamp();
             queue_stats_[q].max_wait =
                 std::max(queue_stats_[q].max_wait, r->start_time - r->submit_time);
-            continue;
         }
+        ++r->bursts;
         sc_time delay = sc_core::SC_ZERO_TIME;
         const sc_time burst_start = sc_time_stamp();
         run_burst(*r, delay);

@@ -229,7 +229,8 @@ private:
         uint32_t lines = 0;
         Side src, dst;
         sc_core::sc_time event_time, submit_time, start_time;
-        bool started = false;
+        bool started = false;  // TC set-up done
+        uint64_t bursts = 0;
         uint32_t line = 0, element = 0;  // progress cursor
         uint64_t bytes = 0;
         bool error = false;

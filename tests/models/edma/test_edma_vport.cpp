@@ -81,7 +81,8 @@ TEST(EdmaVport, ThreeFramesCaptureThroughLinkedChannelsIntoARingOfTwoBuffers) {
     RegisterPorts regs("regs");
     CameraTiming timing;
     timing.frames = kFrames;
-    Tvp5150Camera camera("camera", timing, [](uint64_t k) { return source_frame(k); });
+    Tvp5150Camera camera("camera", timing,
+                         Tvp5150Camera::FrameProvider([](uint64_t k) { return source_frame(k); }));
     camera.bind(vp0);
 
     edma.out.bind(bus.in);
