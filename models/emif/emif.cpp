@@ -237,9 +237,12 @@ bool Emif::submit_burst(const BurstRequest& request, BurstCallback done) {
 BurstCompletion Emif::transfer_burst(const BurstRequest& request) {
     sc_core::sc_event done_event;
     BurstCompletion result;
+    // Immediate notification: the thread resumes in the completion's own delta, so its next
+    // burst joins the same arbitration as every other pending one. A delayed notification
+    // would hand the bus to a waiting lower-priority burst every other time.
     const bool ok = submit_burst(request, [&](const BurstCompletion& c) {
         result = c;
-        done_event.notify(sc_core::SC_ZERO_TIME);
+        done_event.notify();
     });
     if (!ok)
         throw std::out_of_range("emif: burst outside CE0");

@@ -200,6 +200,38 @@ TEST(EmifArbitration, UrgentBurstWaitsAtMostOneLowPriorityBurst) {
     EXPECT_GT(emif.utilization(), 0.9);  // back-to-back stream keeps the bus busy
 }
 
+// Two masters streaming back to back with transfer_burst: the urgent stream keeps the bus
+// (it re-requests within the delta its burst completes), the low one gets the leftovers.
+TEST(EmifArbitration, UrgentStreamIsNotInterleavedWithALowStream) {
+    Config c;
+    c.set("sdram.refresh_enabled", "false", "test");
+    const EmifConfig cfg = EmifConfig::from(c);
+    Emif emif("emif", cfg);
+    BoardPorts ports("ports", emif);
+    const uint64_t bytes = 64 * 1024;
+    uint64_t urgent_end = 0, low_end = 0, low_first_end = 0;
+    auto streamer = [&](uint8_t priority, uint64_t base, uint64_t& end, uint64_t* first_end) {
+        BurstRequest req;
+        req.priority = priority;
+        req.bytes = kBurst;
+        for (uint64_t off = 0; off < bytes; off += kBurst) {
+            req.offset = base + off;
+            end = emif.transfer_burst(req).end_cycle;
+            if (first_end != nullptr && off == 0)
+                *first_end = end;
+        }
+    };
+    Runner low("low", [&] { streamer(3, 4 * kMiB, low_end, &low_first_end); });
+    Runner urgent("urgent", [&] { streamer(0, 0, urgent_end, nullptr); });
+    sc_core::sc_start();
+    const uint64_t alone = formula_no_refresh(cfg, bytes, kBurst);
+    // Both asked at t = 0 and were decided together: the urgent stream runs as if alone,
+    // the low stream's first burst completes only after it.
+    EXPECT_EQ(urgent_end, alone);
+    EXPECT_GT(low_first_end, urgent_end);
+    EXPECT_GE(low_end, 2 * alone - 4 * (cfg.timing.trp + cfg.timing.trcd));
+}
+
 // Two requests pending when the bus frees up: priority order, whatever the call order.
 void contention(EmifArbitration mode, bool& urgent_first) {
     EmifConfig cfg = EmifConfig::from(Config{});
