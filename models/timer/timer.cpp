@@ -35,6 +35,7 @@ Timer::Timer(sc_core::sc_module_name name, const ClockDomain& cpu_clock)
         return written;
     });
     cnt_.on_write([this](uint32_t written, uint32_t) {
+        deliver_due_now();
         if (running_)
             anchor(tick_floor(sc_core::sc_time_stamp()), written);
         return written;
@@ -115,11 +116,7 @@ void Timer::stop() {
 
 uint32_t Timer::write_ctl(uint32_t written, uint32_t) {
     const sc_core::sc_time now = sc_core::sc_time_stamp();
-    // A TINT due at this very instant whose method has not run yet belongs before the write.
-    if (due_scheduled_ && next_interrupt_time() <= now) {
-        period_event_.cancel();
-        on_period();
-    }
+    deliver_due_now();
     const bool hld = get_field(written, kHld, 1) != 0;
     const bool go = get_field(written, kGo, 1) != 0;
     const bool internal = get_field(written, kClksrc, 1) != 0;
@@ -141,6 +138,15 @@ uint32_t Timer::write_ctl(uint32_t written, uint32_t) {
         anchor(tick_ceil(now), cnt_.value());  // HLD 0 -> 1 without GO resumes the count
     }
     return written & ~bit(kGo) & ~bit(kDatin) & ~bit(kTstat);
+}
+
+void Timer::deliver_due_now() {
+    // A TINT due at this very instant whose method has not run yet belongs before a register
+    // write that re-anchors the count (which would otherwise cancel it).
+    if (due_scheduled_ && next_interrupt_time() <= sc_core::sc_time_stamp()) {
+        period_event_.cancel();
+        on_period();
+    }
 }
 
 void Timer::on_period() {

@@ -70,6 +70,7 @@ private:
     void schedule();
     uint32_t write_ctl(uint32_t written, uint32_t old);
     void on_period();
+    void deliver_due_now();
 
     const ClockDomain& cpu_clock_;
     Register ctl_;

@@ -206,3 +206,33 @@ TEST(TimerBench, PulseModeTstatIsHighForOneTickAfterTint) {
 
 }  // namespace
 }  // namespace dm642
+
+namespace dm642 {
+namespace {
+
+// A register write at the very instant of a TINT keeps that TINT and re-periods from it. (The
+// reference kernel runs the timer's method before the writing thread in that delta; the model
+// also delivers a due TINT first if the order is the other way round.)
+TEST(TimerBench, WriteAtTheInstantOfATintKeepsTheTint) {
+    ClockDomain cpu{"cpu", 600'000'000};
+    Timer timer{"timer", cpu};
+    Driver driver{"driver"};
+    driver.out.bind(timer.in);
+    PulseLog log;
+    timer.tint.bind(log, 1);
+    sc_core::sc_spawn(
+        [&] {
+            timer.debug_write32(Timer::kPrdOffset, 100);
+            timer.debug_write32(Timer::kCtlOffset, kStart);
+            sc_core::wait(cpu.time_of_cycle(8 * 100));
+            timer.debug_write32(Timer::kPrdOffset, 50);  // same instant as the first TINT
+        },
+        "stimulus");
+    sc_core::sc_start(cpu.time_of_cycle(8 * 160));
+    ASSERT_EQ(log.times.size(), 2u);
+    EXPECT_EQ(log.times[0], cpu.time_of_cycle(8 * 100));
+    EXPECT_EQ(log.times[1], cpu.time_of_cycle(8 * 150));
+}
+
+}  // namespace
+}  // namespace dm642
