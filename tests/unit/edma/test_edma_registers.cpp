@@ -337,3 +337,15 @@ TEST_F(EdmaRegs, StatsJsonListsActiveChannelsAndAllQueues) {
     EXPECT_EQ(j["queues"][0]["name"], "urgent");
     EXPECT_EQ(j["queues"][3]["name"], "low");
 }
+
+TEST(EdmaConfigTest, TimingParametersAreDeclaredAsAssumptions) {
+    const ParamSchema& schema = platform_param_schema();
+    for (const char* name : {"edma.clock_divider", "edma.burst_bytes", "edma.tr_latency_cycles",
+                             "edma.burst_overhead_cycles"}) {
+        const ParamSpec* spec = schema.find(name);
+        ASSERT_NE(spec, nullptr) << name;
+        EXPECT_NE(spec->source.find("assumption"), std::string::npos) << name;
+    }
+    Config config;
+    EXPECT_THROW(config.set("edma.burst_bytes", "2", "test"), std::exception);  // below 4
+}
