@@ -34,19 +34,15 @@ CameraTiming camera_timing_from(const Config& config, bool right) {
 Tvp5150Camera::Tvp5150Camera(sc_core::sc_module_name name, CameraTiming timing,
                              FrameProvider frames)
     : sc_core::sc_module(name), timing_(std::move(timing)), frames_(std::move(frames)) {
-    init();
-}
-
-Tvp5150Camera::Tvp5150Camera(sc_core::sc_module_name name, CameraTiming timing, RawProvider raw)
-    : sc_core::sc_module(name), timing_(std::move(timing)), raw_(std::move(raw)) {
-    init();
-}
-
-void Tvp5150Camera::init() {
     line_bytes_.resize(bt656::kLineBytes);
     SC_METHOD(emit_line);
     sensitive << line_event_;
     dont_initialize();
+}
+
+// The first frame is fetched here, not in the constructor, so set_raw_source() can follow
+// construction.
+void Tvp5150Camera::start_of_simulation() {
     if (load_frame())
         line_event_.notify(clock_.time_of_cycle(frame_start_));
 }

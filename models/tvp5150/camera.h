@@ -57,8 +57,9 @@ public:
     using RawProvider = std::function<std::vector<uint8_t>(uint64_t frame_index)>;
 
     SC_HAS_PROCESS(Tvp5150Camera);
-    Tvp5150Camera(sc_core::sc_module_name name, CameraTiming timing, FrameProvider frames);
-    Tvp5150Camera(sc_core::sc_module_name name, CameraTiming timing, RawProvider raw);
+    Tvp5150Camera(sc_core::sc_module_name name, CameraTiming timing, FrameProvider frames = {});
+    // Replaces the picture source with raw captures; call before sc_start.
+    void set_raw_source(RawProvider raw) { raw_ = std::move(raw); }
 
     void bind(Bt656Sink& sink) { sink_ = &sink; }
     void set_line_filter(LineFilter filter) { filter_ = std::move(filter); }
@@ -79,7 +80,7 @@ public:
     const PalFit& last_fit() const { return fit_; }
 
 private:
-    void init();
+    void start_of_simulation() override;
     void emit_line();
     bool load_frame();
     uint64_t jitter_of(uint64_t k) const;

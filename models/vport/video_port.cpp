@@ -182,12 +182,13 @@ void VideoPort::advance_fifo(Fifo& fifo, uint64_t cycle) {
     }
 }
 
-void VideoPort::advance(uint64_t cycle) {
+void VideoPort::advance(uint64_t cycle, bool raise) {
     cycle = std::max(cycle, now_cycle_);  // never backwards (decoupled readers run ahead)
     for (Fifo& f : fifos_)
         advance_fifo(f, cycle);
     now_cycle_ = cycle;
-    raise_events();
+    if (raise)
+        raise_events();
 }
 
 void VideoPort::raise_events() {
@@ -474,7 +475,9 @@ void VideoPort::fifo_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& d
         return;
     }
     const sc_core::sc_time t = sc_core::sc_time_stamp() + delay;
-    advance(pixel_clock_.cycle_at(t));
+    // Events found due here are raised by update() (reschedule() wakes it at this time),
+    // so the EDMA's on_event is never called from inside its own read.
+    advance(pixel_clock_.cycle_at(t), false);
     const auto which = static_cast<VpFifo>(offset / 8);
     Fifo& f = fifos_[offset / 8];
     if (fill_observer_)

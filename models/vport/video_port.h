@@ -208,7 +208,7 @@ private:
 
     unsigned int fifo_transport_dbg(tlm::tlm_generic_payload& tx);
     void update();
-    void advance(uint64_t cycle);
+    void advance(uint64_t cycle, bool raise = true);
     void advance_fifo(Fifo& fifo, uint64_t cycle);
     void raise_events();
     void reschedule();

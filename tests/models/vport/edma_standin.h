@@ -44,6 +44,7 @@ public:
 
     void on_event(unsigned fifo) override {
         ++events_seen[fifo];
+        event_times[fifo].push_back(sc_core::sc_time_stamp());
         if (!enabled_)
             return;
         queue_.push_back({fifo, sc_core::sc_time_stamp()});
@@ -53,6 +54,8 @@ public:
     std::array<uint32_t, 3> bytes_per_event{};
     std::array<std::vector<uint8_t>, 3> destination;
     std::array<uint64_t, 3> events_seen{};
+    std::array<std::vector<sc_core::sc_time>, 3> event_times;
+    std::array<std::vector<sc_core::sc_time>, 3> read_times;  // first (only) read per event
     uint64_t errors = 0;
     sc_core::sc_time max_service_delay = sc_core::SC_ZERO_TIME;
 
@@ -85,6 +88,7 @@ private:
             tx.set_data_length(bytes_per_event[p.fifo]);
             tx.set_streaming_width(8);  // fixed FIFO address, doubleword beats
             sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
+            read_times[p.fifo].push_back(sc_core::sc_time_stamp());
             out->b_transport(tx, delay);
             if (!tx.is_response_ok())
                 ++errors;

@@ -53,7 +53,8 @@ TEST(VportRawSyncBench, CorrectedAndUncorrectableSavErrors) {
     CameraTiming timing;
     timing.phase_cycles = 5000;
     timing.frames = 2;
-    Tvp5150Camera camera("camera", timing, [](uint64_t k) {
+    Tvp5150Camera camera("camera", timing);
+    camera.set_raw_source([](uint64_t k) {
         std::vector<uint8_t> raw = bt656::encode_frame(pattern(k));
         if (k == 0)
             raw[(kCorrectedLine - 1) * bt656::kLineBytes + bt656::kSavOffset + 3] ^= 0x08;

@@ -114,26 +114,28 @@ TEST(VideoPortUnit, UnscaledYArrivesAt13Point5MBps) {
     EXPECT_EQ(rig.port.fill_level(VpFifo::kY, kPix.time_of_cycle(a0 + 1439)), 720u);
 }
 
-TEST(VideoPortUnit, ThresholdEventOncePerServiceAndScaledDataExact) {
+TEST(VideoPortUnit, ScaledDataExactAndReadsNeverRaiseEventsThemselves) {
     Rig rig;
     rig.feed(23, 0);
     rig.feed(24, bt::kLineBytes);
     std::vector<uint8_t> got(360);
-    // A read before the first threshold: no event yet, starts no service.
-    EXPECT_EQ(rig.port.edma_event[0].pulses(), 0u);
-    // Read at the end of line 2: two lines are in, but only one event was raised (the
-    // second waits for the first service to begin).
+    // Read at the end of line 2. Blocks completed by that read's time are announced by the
+    // port's own process (not inside the read, so the EDMA is never re-entered): without a
+    // running kernel no event appears. The event protocol is checked in the benches.
     ASSERT_EQ(rig.read(vp::kYsrca, got.data(), 360, 2 * bt::kLineBytes), tlm::TLM_OK_RESPONSE);
-    EXPECT_EQ(rig.port.edma_event[0].pulses(), 1u);
+    EXPECT_EQ(rig.port.edma_event[0].pulses(), 0u);
     std::vector<uint8_t> y(720), expect(360);
     for (int i = 0; i < 720; ++i)
         y[i] = bt::clamp_sample(rig.frame.y[i]);  // row 0
     dm642::half_scale_line(y.data(), 720, expect.data());
     EXPECT_EQ(got, expect);
-    // That read began the service: the second line's event comes at the next processing.
-    ASSERT_EQ(rig.read(vp::kYsrca, got.data(), 8, 2 * bt::kLineBytes + 1), tlm::TLM_OK_RESPONSE);
-    EXPECT_EQ(rig.port.edma_event[0].pulses(), 2u);
+    ASSERT_EQ(rig.read(vp::kYsrca, got.data(), 360, 2 * bt::kLineBytes), tlm::TLM_OK_RESPONSE);
+    for (int i = 0; i < 720; ++i)
+        y[i] = bt::clamp_sample(rig.frame.y[2 * 720 + i]);  // row 2
+    dm642::half_scale_line(y.data(), 720, expect.data());
+    EXPECT_EQ(got, expect);
     EXPECT_EQ(rig.port.stats().underflow_bytes, 0u);
+    EXPECT_EQ(rig.port.fill_level(VpFifo::kY, kPix.time_of_cycle(2 * bt::kLineBytes)), 0u);
 }
 
 TEST(VideoPortUnit, OverrunDropsBytesAndTimesTheFirstDrop) {
@@ -238,4 +240,19 @@ TEST(VideoPortUnit, ShortLineIsPaddedBlackAndCounted) {
     EXPECT_EQ(got[49], bt::clamp_sample(rig.frame.y[49]));
     EXPECT_EQ(got[50], bt::kBlankY);
     EXPECT_EQ(got[719], bt::kBlankY);
+}
+
+TEST(VideoPortUnit, UnscaledOverrunTimeMatchesTheDocumentedFormula) {
+    Rig rig(false);
+    for (int k = 0; k < 4; ++k)
+        rig.feed(23 + k, static_cast<uint64_t>(k) * bt::kLineBytes);
+    uint8_t b[8];
+    rig.read(vp::kYsrca, b, 8, 4 * bt::kLineBytes);
+    // 2560 = 3 * 720 + 400: sample 400 of line 3 is byte 2 * 400 + 1 of the active area.
+    ASSERT_TRUE(rig.port.first_overrun(VpFifo::kY).has_value());
+    EXPECT_EQ(*rig.port.first_overrun(VpFifo::kY),
+              kPix.time_of_cycle(3 * bt::kLineBytes + bt::kActiveOffset + 801));
+    // Cb: 1280 = 3 * 360 + 200 -> byte 4 * 200 of line 3, one clock before Y.
+    EXPECT_EQ(*rig.port.first_overrun(VpFifo::kCb),
+              kPix.time_of_cycle(3 * bt::kLineBytes + bt::kActiveOffset + 800));
 }
