@@ -319,9 +319,9 @@ void Emif::transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay) {
         cycle = end;
         pos = chunk_end;
     }
-    // Latency of the whole access counts once, from arrival; serve() counted each chunk's
-    // own wait, which under-reports queueing for multi-burst accesses but keeps bursts
-    // comparable across masters.
+    // The annotation covers the whole access. The statistics count each chunk as a burst
+    // with its latency from the previous chunk's end, so only the first chunk carries the
+    // queueing; that keeps per-burst latencies comparable across masters.
     delay = eclk_.time_of_cycle(end) - now;
     tx.set_dmi_allowed(true);
 }

@@ -90,8 +90,6 @@ struct EmifMasterStats {
     }
 };
 
-class Sdram;
-
 // SDCTL/SDTIM/SDEXT and the CE control registers. Writes to the SDRAM registers retime the
 // SDRAM device; reset values encode the configured parameters, as if the boot code (the
 // EVM BSL) had already programmed them.
