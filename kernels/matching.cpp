@@ -196,6 +196,39 @@ void init_outputs(const cv::Mat& ref, cv::Mat& disparity, cv::Mat* min_cost) {
     }
 }
 
+// One row down for one column: cs[k] += |ai - bi[k]| - |ao - bo[k]| for k < dp (a multiple of
+// 16). The 15-bit case is written out in SSE2 (absolute differences on 16 bytes at once, then
+// widened); the others are left to the auto-vectoriser.
+template <typename T>
+inline void slide_column(T* __restrict cs, const uint8_t* __restrict bi,
+                         const uint8_t* __restrict bo, uint8_t ai, uint8_t ao, int dp) {
+#if defined(__SSE2__)
+    if constexpr (std::is_same_v<T, int16_t>) {
+        const __m128i va = _mm_set1_epi8(static_cast<char>(ai));
+        const __m128i vo = _mm_set1_epi8(static_cast<char>(ao));
+        const __m128i zero = _mm_setzero_si128();
+        for (int k = 0; k < dp; k += 16) {
+            const __m128i b1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(bi + k));
+            const __m128i b2 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(bo + k));
+            const __m128i d1 = _mm_or_si128(_mm_subs_epu8(va, b1), _mm_subs_epu8(b1, va));
+            const __m128i d2 = _mm_or_si128(_mm_subs_epu8(vo, b2), _mm_subs_epu8(b2, vo));
+            __m128i* c = reinterpret_cast<__m128i*>(cs + k);
+            __m128i c0 = _mm_loadu_si128(c);
+            __m128i c1 = _mm_loadu_si128(c + 1);
+            c0 = _mm_sub_epi16(_mm_add_epi16(c0, _mm_unpacklo_epi8(d1, zero)),
+                               _mm_unpacklo_epi8(d2, zero));
+            c1 = _mm_sub_epi16(_mm_add_epi16(c1, _mm_unpackhi_epi8(d1, zero)),
+                               _mm_unpackhi_epi8(d2, zero));
+            _mm_storeu_si128(c, c0);
+            _mm_storeu_si128(c + 1, c1);
+        }
+        return;
+    }
+#endif
+    for (int k = 0; k < dp; ++k)
+        cs[k] = static_cast<T>(cs[k] + absdiff(ai, bi[k]) - absdiff(ao, bo[k]));
+}
+
 // Incremental box sums. For each reference column x and disparity index k the column sum over
 // the window's rows is kept in colsum[x * dp + k] and slid down one row at a time (one pixel
 // in, one out); the window sum is then slid along x (one column in, one out). Both inner loops
@@ -269,9 +302,7 @@ MatchStats match_fast(const cv::Mat& ref, const cv::Mat& other, const cv::Mat& m
                 const uint8_t* __restrict bi = p_in + offset(x);
                 const uint8_t* __restrict bo = p_out + offset(x);
                 T* __restrict cs = colsum.data() + static_cast<size_t>(x) * dp;
-                for (int k = 0; k < dp; ++k) {
-                    cs[k] = static_cast<T>(cs[k] + absdiff(ai, bi[k]) - absdiff(ao, bo[k]));
-                }
+                slide_column(cs, bi, bo, ai, ao, dp);
             }
         }
         // Only the span between the first and the last wanted pixel of the row is swept, or
@@ -345,7 +376,15 @@ MatchStats match_fast(const cv::Mat& ref, const cv::Mat& other, const cv::Mat& m
             ++right_stats->searches;
             const T* base = vol.data() + static_cast<size_t>(xr + p.min_disparity) * dp;
             T* g = gathered.data();
-            for (int k = 0; k < n; ++k, base += dp + 1)
+            const size_t step = static_cast<size_t>(dp) + 1;
+            int k = 0;
+            for (; k + 4 <= n; k += 4, base += 4 * step) {
+                g[k] = base[0];
+                g[k + 1] = base[step];
+                g[k + 2] = base[2 * step];
+                g[k + 3] = base[3 * step];
+            }
+            for (; k < n; ++k, base += step)
                 g[k] = *base;
             float d = 0;
             int32_t c = 0;
