@@ -155,12 +155,12 @@ cv::Mat render_plane(const SyntheticScene& s, const cv::Mat& texture, double tex
     return image;
 }
 
-// Renders the scene once per process into DIR: left.png, right.png, and three descriptions of
-// the same pair: calib.txt (Middlebury), rectified.yaml (project YAML, rectified: true) and
-// raw.yaml (rectified: false, so the run goes through stereoRectify + remap).
-fs::path synthetic_scene_dir(const SyntheticScene& s) {
-    const fs::path out = fs::path(DM642_SYSTEM_OUT) / "synthetic_scene";
-    fs::create_directories(out);
+// Renders the scene into DIR (one per test: ctest runs the cases in parallel processes): left.png,
+// right.png, and three descriptions of the same pair: calib.txt (Middlebury), rectified.yaml
+// (project YAML, rectified: true) and raw.yaml (rectified: false, so the run goes through
+// stereoRectify + remap).
+fs::path synthetic_scene_dir(const SyntheticScene& s, const std::string& name) {
+    const fs::path out = fresh_dir(name);
     const double texel_mm = 3;
     cv::Mat noise(400, 500, CV_8UC1);
     cv::RNG rng(642);
@@ -193,7 +193,7 @@ class SyntheticPlane : public ::testing::TestWithParam<const char*> {};
 TEST_P(SyntheticPlane, DistanceWithinOnePercent) {
     const std::string calib_name = GetParam();
     const SyntheticScene s;
-    const fs::path scene = synthetic_scene_dir(s);
+    const fs::path scene = synthetic_scene_dir(s, std::string("scene_") + calib_name);
     const fs::path out = fresh_dir(std::string("synthetic_") + calib_name);
     const cv::Rect roi(100, 70, 120, 100);
     const RunResult r =
@@ -257,6 +257,10 @@ struct BadRun {
     std::vector<std::string> args;
     const char* fragment;
 };
+
+void PrintTo(const BadRun& bad, std::ostream* os) {
+    *os << bad.tag;
+}
 
 class RangeCliBadInput : public ::testing::TestWithParam<BadRun> {};
 

@@ -62,6 +62,10 @@ struct BadFile {
     const char* fragment;
 };
 
+void PrintTo(const BadFile& bad, std::ostream* os) {
+    *os << bad.file;
+}
+
 class BadCalibration : public ::testing::TestWithParam<BadFile> {};
 
 TEST_P(BadCalibration, IsRejectedWithAPreciseMessage) {
