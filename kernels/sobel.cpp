@@ -5,6 +5,7 @@
 
 #include "kernels/gaussian.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <vector>
 
@@ -19,34 +20,43 @@ void check_src(const cv::Mat& src, const char* who) {
 }
 
 // Three padded lines (rows y-1, y, y+1 of the source, reflected at the image edges), each
-// w + 2 samples long: line[0] is column -1.
+// w + 2 samples long, line(...)[0] being column -1. A ring: moving to the next row pads one
+// new source row, not three.
 class PaddedRows {
 public:
     // src must outlive this object.
     explicit PaddedRows(const cv::Mat& src) : src_(src), w_(src.cols), buf_(3 * (w_ + 2)) {}
 
-    // Padded line for source row y (already reflected into range).
-    const uint8_t* line(int slot) const { return buf_.data() + slot * (w_ + 2); }
-
     void load(int y) {
         const int h = src_.rows;
-        for (int i = 0; i < 3; ++i)
-            fill(i, reflect_101(y - 1 + i, h));
+        for (int i = 0; i < 3; ++i) {
+            const int row = reflect_101(y - 1 + i, h);
+            // Slot (y - 1 + i) mod 3 held row y - 2 + i of the previous step when y > 0.
+            const int s = (y - 1 + i + 3) % 3;
+            if (slot_row_[s] != row)
+                fill(s, row);
+            line_[i] = buf_.data() + s * (w_ + 2);
+        }
     }
+    const uint8_t* up() const { return line_[0]; }
+    const uint8_t* mid() const { return line_[1]; }
+    const uint8_t* down() const { return line_[2]; }
 
 private:
     void fill(int slot, int row) {
         const uint8_t* s = src_.ptr<uint8_t>(row);
         uint8_t* d = buf_.data() + slot * (w_ + 2);
-        for (int x = 0; x < w_; ++x)
-            d[x + 1] = s[x];
+        std::copy(s, s + w_, d + 1);
         d[0] = s[reflect_101(-1, w_)];
         d[w_ + 1] = s[reflect_101(w_, w_)];
+        slot_row_[slot] = row;
     }
 
     const cv::Mat& src_;
     int w_;
     std::vector<uint8_t> buf_;
+    int slot_row_[3] = {-1, -1, -1};
+    const uint8_t* line_[3] = {nullptr, nullptr, nullptr};
 };
 
 // Reuses out's buffer when it has the right size and type, so repeated calls do not pay for
@@ -72,9 +82,9 @@ void sobel_classic(const cv::Mat& src_in, cv::Mat& gx, cv::Mat& gy) {
     PaddedRows rows(src);
     for (int y = 0; y < h; ++y) {
         rows.load(y);
-        const uint8_t* up = rows.line(0);
-        const uint8_t* mid = rows.line(1);
-        const uint8_t* dn = rows.line(2);
+        const uint8_t* up = rows.up();
+        const uint8_t* mid = rows.mid();
+        const uint8_t* dn = rows.down();
         int16_t* px = gx.ptr<int16_t>(y);
         int16_t* py = gy.ptr<int16_t>(y);
         for (int x = 0; x < w; ++x) {
@@ -119,9 +129,9 @@ void sobel_8dir(const cv::Mat& src_in, cv::Mat& magnitude, cv::Mat& direction) {
     PaddedRows rows(src);
     for (int y = 0; y < h; ++y) {
         rows.load(y);
-        const uint8_t* up = rows.line(0);
-        const uint8_t* mid = rows.line(1);
-        const uint8_t* dn = rows.line(2);
+        const uint8_t* up = rows.up();
+        const uint8_t* mid = rows.mid();
+        const uint8_t* dn = rows.down();
         uint16_t* pm = magnitude.ptr<uint16_t>(y);
         uint8_t* pd = direction.ptr<uint8_t>(y);
         for (int x = 0; x < w; ++x) {
@@ -139,23 +149,27 @@ void sobel_8dir(const cv::Mat& src_in, cv::Mat& magnitude, cv::Mat& direction) {
             const int16_t r1 = static_cast<int16_t>(u + v + 2 * p);
             const int16_t r2 = static_cast<int16_t>(p + q + 2 * v);
             const int16_t r3 = static_cast<int16_t>(v - u + 2 * q);
-            // First maximum in index order 0..7 wins: strict '>' keeps the lower index on ties.
-            int16_t best = r0;
-            uint8_t k = 0;
-            const int16_t rest[7] = {r1,
-                                     r2,
-                                     r3,
-                                     static_cast<int16_t>(-r0),
-                                     static_cast<int16_t>(-r1),
-                                     static_cast<int16_t>(-r2),
-                                     static_cast<int16_t>(-r3)};
-            for (int j = 0; j < 7; ++j) {
-                const bool better = rest[j] > best;
-                best = better ? rest[j] : best;
-                k = better ? static_cast<uint8_t>(j + 1) : k;
-            }
+            // The largest of the 8 responses is max |r0..r3|; the direction is the lowest index
+            // holding it: a k < 4 with r_k == best beats any k + 4 with r_k == -best, and lower
+            // k beats higher, hence the assignments from index 7 down to 0 (the last match
+            // wins). All eight tie at 0 on flat regions: direction 0.
+            const int16_t m01 = std::max(std::max(r0, static_cast<int16_t>(-r0)),
+                                         std::max(r1, static_cast<int16_t>(-r1)));
+            const int16_t m23 = std::max(std::max(r2, static_cast<int16_t>(-r2)),
+                                         std::max(r3, static_cast<int16_t>(-r3)));
+            const int16_t best = std::max(m01, m23);
+            const int16_t nbest = static_cast<int16_t>(-best);
+            int16_t k = 0;
+            k = r3 == nbest ? 7 : k;
+            k = r2 == nbest ? 6 : k;
+            k = r1 == nbest ? 5 : k;
+            k = r0 == nbest ? 4 : k;
+            k = r3 == best ? 3 : k;
+            k = r2 == best ? 2 : k;
+            k = r1 == best ? 1 : k;
+            k = r0 == best ? 0 : k;
             pm[x] = static_cast<uint16_t>(best);
-            pd[x] = k;
+            pd[x] = static_cast<uint8_t>(k);
         }
     }
 }
