@@ -6,6 +6,8 @@
 #include "models/c64x/cost_model.h"
 #include "models/core/params.h"
 
+#include <string>
+
 namespace dm642 {
 
 inline CostParams cost_params_from_config(const Config& config) {
@@ -22,6 +24,10 @@ inline CostParams cost_params_from_config(const Config& config) {
     p.emif.cas_latency = static_cast<int>(config.get_int("sdram.cas_latency"));
     p.l2_cache_bytes = config.get_int("l2.cache_kb") * 1024;
     p.frame_in_l2sram = config.get_bool("c64x.frame_in_l2sram");
+    const std::string method = config.get_string("c64x.sad_method");
+    p.sad_method = method == "direct"    ? SadMethod::kDirect
+                   : method == "running" ? SadMethod::kRunning
+                                         : SadMethod::kAuto;
     return p;
 }
 

@@ -100,6 +100,11 @@ struct EmifTiming {
 // converted to CPU cycles and rounded up. Assumes a row miss per line and no competing master.
 int64_t emif_line_fill_cpu_cycles(const EmifTiming& timing, int line_bytes);
 
+// How the ranging firmware computes the SAD costs (docs/fidelity.md): window sums per feature
+// and disparity, running column/row sums over every pixel, or whichever is cheaper for the
+// frame (the feature count is known before matching starts).
+enum class SadMethod { kDirect, kRunning, kAuto };
+
 struct CostParams {
     int call_overhead_cycles =
         6;                    // IMG_pix_sat header: "includes 6 cycles of function call overhead"
@@ -109,11 +114,12 @@ struct CostParams {
     int l2_miss_overhead_cycles =
         8;  // assumption: L2 controller overhead (l2.miss_overhead_cycles)
     EmifTiming emif;
-    int l1d_line_bytes = 64;             // dm642-facts.md 2 (S5)
-    int l2_line_bytes = 128;             // dm642-facts.md 2 (S6)
-    int64_t l1d_bytes = 16 * 1024;       // dm642-facts.md 2 (S5)
-    int64_t l2_cache_bytes = 64 * 1024;  // l2.cache_kb
-    bool frame_in_l2sram = false;        // ranging kernels: where the frame buffers live
+    int l1d_line_bytes = 64;                  // dm642-facts.md 2 (S5)
+    int l2_line_bytes = 128;                  // dm642-facts.md 2 (S6)
+    int64_t l1d_bytes = 16 * 1024;            // dm642-facts.md 2 (S5)
+    int64_t l2_cache_bytes = 64 * 1024;       // l2.cache_kb
+    bool frame_in_l2sram = false;             // ranging kernels: where the frame buffers live
+    SadMethod sad_method = SadMethod::kAuto;  // c64x.sad_method
 
     int64_t effective_l2_miss_cycles() const;
 };

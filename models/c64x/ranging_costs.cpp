@@ -202,6 +202,40 @@ KernelDesc features_desc(const PipelineWorkload& w, const PipelineParams& p,
     return k;
 }
 
+// The uniqueness test and the parabola's division, shared by both SAD methods: a loop per
+// search over its stored costs, and a loop over the matched pixels.
+void add_decision_loops(KernelDesc& k, int64_t searches, int64_t matches, const PipelineWorkload& w,
+                        const PipelineParams& p, bool shares_outer) {
+    if (p.uniqueness_pct > 0) {
+        LoopDesc u;
+        u.name = "uniqueness";
+        u.trips = w.disparities;
+        u.body = {{"LDW", 1},    {"SUB", 1}, {"ABS", 1}, {"CMPGTU", 1},
+                  {"CMPLTU", 1}, {"AND", 1}, {"OR", 1},  {"BDEC", 1}};
+        u.path = {"LDW", "CMPLTU", "AND", "OR"};
+        u.recurrence_latency = 1;
+        u.outer_trips = searches;
+        u.shares_outer = shares_outer;
+        u.outer_ops = {{"MPY", 1}, {"SHRU", 1}, {"MV", 1}, {"STH", 1}};
+        u.outer_path = {"MPY", "SHRU"};  // threshold = best * (100 + pct) / 100
+        u.why = "any cost below the threshold away from the minimum rejects the match";
+        k.loops.push_back(u);
+    }
+    if (p.subpixel) {
+        LoopDesc s;
+        s.name = "subpixel";
+        s.trips = matches;
+        s.body = {{"LDW", 3},  {"SUB", 2},  {"ADD", 2}, {"SHL", 2}, {"ABS", 1},
+                  {"SUBC", 8}, {"EXTU", 1}, {"SUB", 1}, {"MV", 1},  {"ADD", 1},
+                  {"LDH", 1},  {"STH", 1},  {"BDEC", 1}};
+        s.path = concat({{"LDW", "SUB", "ADD", "SHL", "ABS"},
+                         repeat("SUBC", 8),
+                         {"EXTU", "SUB", "ADD", "STH"}});
+        s.why = "parabola through the minimum, 8-step SUBC division per match";
+        k.loops.push_back(s);
+    }
+}
+
 // SAD matching at the listed pixels: the direct form, per search and per disparity the whole
 // W x W window, each row as ceil(W/4) words (the last word's spare bytes get weight 0 in the
 // DOTPU4 that sums SUBABS4's four absolute differences): per disparity 2 ceil(W/4) W loads
@@ -242,34 +276,7 @@ KernelDesc match_desc(const std::string& name, int64_t searches, int64_t matches
     d.outer_path = {"LDW", "EXTU", "MPY", "ADD"};
     d.why = "window fully unrolled per disparity (as IMG_mad_8x8), SUBABS4 + DOTPU4";
     k.loops.push_back(d);
-    if (p.uniqueness_pct > 0) {
-        LoopDesc u;
-        u.name = "uniqueness";
-        u.trips = w.disparities;
-        u.body = {{"LDW", 1},    {"SUB", 1}, {"ABS", 1}, {"CMPGTU", 1},
-                  {"CMPLTU", 1}, {"AND", 1}, {"OR", 1},  {"BDEC", 1}};
-        u.path = {"LDW", "CMPLTU", "AND", "OR"};
-        u.recurrence_latency = 1;
-        u.outer_trips = searches;
-        u.shares_outer = true;
-        u.outer_ops = {{"MPY", 1}, {"SHRU", 1}, {"MV", 1}, {"STH", 1}};
-        u.outer_path = {"MPY", "SHRU"};  // threshold = best * (100 + pct) / 100
-        u.why = "any cost below the threshold away from the minimum rejects the match";
-        k.loops.push_back(u);
-    }
-    if (p.subpixel) {
-        LoopDesc s;
-        s.name = "subpixel";
-        s.trips = matches;
-        s.body = {{"LDW", 3},  {"SUB", 2},  {"ADD", 2}, {"SHL", 2}, {"ABS", 1},
-                  {"SUBC", 8}, {"EXTU", 1}, {"SUB", 1}, {"MV", 1},  {"ADD", 1},
-                  {"LDH", 1},  {"STH", 1},  {"BDEC", 1}};
-        s.path = concat({{"LDW", "SUB", "ADD", "SHL", "ABS"},
-                         repeat("SUBC", 8),
-                         {"EXTU", "SUB", "ADD", "STH"}});
-        s.why = "parabola through the minimum, 8-step SUBC division per match";
-        k.loops.push_back(s);
-    }
+    add_decision_loops(k, searches, matches, w, p, true);
     const int64_t image = int64_t{w.width} * w.height;
     const MemLocation where = frame_location(cost);
     // The W-row band of both images (2 * W * width bytes) stays in L1D while the searches walk
@@ -278,6 +285,75 @@ KernelDesc match_desc(const std::string& name, int64_t searches, int64_t matches
                  {"candidate_image", image, 1, where, false},
                  {"search_list", 4 * searches, 1, where, false},
                  {"disparity_out", 2 * std::max<int64_t>(matches, 0), 1, where, true}};
+    return k;
+}
+
+// SAD by running sums over every pixel (the box-filter form): per row and disparity, the
+// column sums C_d(x) over the W rows are updated by the row entering and the row leaving
+// (SUBABS4 of 4 pixels each, unpacked to 16-bit lanes, ADD2/SUB2), the window sum along x is
+// the running difference C_d(x + W/2) - C_d(x - W/2 - 1) (a 4-lane prefix sum: 3 PACKLH2 +
+// 3 ADD2 and a carry ADD2), and the minimum over d with its index is tracked per lane (MIN2,
+// CMPGT2, XPND2 mask, AND/OR/XOR blend); the costs of the row are stored for the decision
+// loops. 4 (x, d) evaluations per iteration. The right-reference minimum reuses the same row
+// of costs (LDNDW at x + d, the same compare and blend), so "match_right" is only that pass.
+KernelDesc match_running_desc(const std::string& name, bool right, int64_t searches,
+                              int64_t matches, const PipelineWorkload& w, const PipelineParams& p,
+                              const CostParams& cost) {
+    KernelDesc k;
+    k.name = name;
+    const int64_t per_row = ceil_div(w.width, 4);
+    const int64_t image = int64_t{w.width} * w.height;
+    const int64_t row_costs = 2 * int64_t{w.width} * w.disparities;  // 16-bit costs of a row
+    const MemLocation where = frame_location(cost);
+    if (!right) {
+        LoopDesc init;
+        init.name = "column_init";
+        init.trips = per_row;
+        init.body = {{"LDNW", 2}, {"SUBABS4", 1}, {"UNPKLU4", 1}, {"UNPKHU4", 1},
+                     {"ADD2", 2}, {"LDDW", 1},    {"STDW", 1},    {"BDEC", 1}};
+        init.path = {"LDNW", "SUBABS4", "UNPKLU4", "ADD2", "STDW"};
+        init.outer_trips = int64_t{w.disparities} * w.window;  // the first W rows
+        init.outer_ops = {{"ADD", 2}};
+        init.why = "column sums of the first window rows";
+        k.loops.push_back(init);
+        LoopDesc upd;
+        upd.name = "row_update";
+        upd.trips = per_row;
+        // loads: entering and leaving rows of both images (4 LDNW), column sums (LDDW, STDW),
+        // C at x + W/2 and x - W/2 - 1 (2 LDNDW), the row's costs (STDW)
+        upd.body = {{"LDNW", 4},    {"LDDW", 1},    {"STDW", 2},  {"LDNDW", 2}, {"SUBABS4", 2},
+                    {"UNPKLU4", 2}, {"UNPKHU4", 2}, {"ADD2", 2},  {"SUB2", 4},  {"PACKLH2", 3},
+                    {"ADD2", 5},    {"CMPGT2", 2},  {"XPND2", 2}, {"AND", 2},   {"OR", 2},
+                    {"XOR", 2},     {"MIN2", 2},    {"BDEC", 1}};
+        upd.path = {"LDNW", "SUBABS4", "UNPKLU4", "ADD2",  "SUB2", "PACKLH2",
+                    "ADD2", "ADD2",    "CMPGT2",  "XPND2", "AND",  "OR"};
+        upd.recurrence_latency = 2;  // the carry lane of the running row sum
+        upd.outer_trips = int64_t{w.height} * w.disparities;
+        upd.outer_ops = {{"ADD", 3}, {"MVK", 1}};
+        upd.why = "box filter: column update + running row sum + per-lane argmin, 4 px";
+        k.loops.push_back(upd);
+        k.streams = {{"reference_image", image, 1, where, false},
+                     {"candidate_image", image, 1, where, false},
+                     // the column sums (a 16-bit lane per x and d) and a row of costs live in
+                     // L2 SRAM scratch: too big for L1D, re-read every row
+                     {"column_sums", row_costs, w.height, MemLocation::kL2Sram, false},
+                     {"row_costs", row_costs, w.height, MemLocation::kL2Sram, false},
+                     {"disparity_out", 2 * std::max<int64_t>(matches, 0), 1, where, true}};
+    } else {
+        LoopDesc rmin;
+        rmin.name = "right_min";
+        rmin.trips = per_row;
+        rmin.body = {{"LDNDW", 1}, {"CMPGT2", 2}, {"XPND2", 2}, {"AND", 2},
+                     {"OR", 2},    {"XOR", 2},    {"MIN2", 2},  {"BDEC", 1}};
+        rmin.path = {"LDNDW", "CMPGT2", "XPND2", "AND", "OR"};
+        rmin.outer_trips = int64_t{w.height} * w.disparities;
+        rmin.outer_ops = {{"ADD", 2}};
+        rmin.why = "right-reference argmin over the same row of costs";
+        k.loops.push_back(rmin);
+        k.streams = {{"row_costs", row_costs, w.height, MemLocation::kL2Sram, false},
+                     {"disparity_out", 2 * std::max<int64_t>(matches, 0), 1, where, true}};
+    }
+    add_decision_loops(k, searches, matches, w, p, false);
     return k;
 }
 
@@ -459,15 +535,32 @@ std::vector<KernelDesc> describe_ranging(const PipelineWorkload& w, const Pipeli
     out.push_back(prefilter_desc(w, p, cost));
     out.push_back(sobel_desc(w, cost));
     out.push_back(features_desc(w, p, cost));
-    out.push_back(match_desc("match_left", w.left_searches, w.left_matches, w, p, cost));
+    // Right matches are not in every workload; the subpixel loop runs per right search that
+    // the check can use, bounded by the searches themselves.
+    const bool lr = p.lr_max_diff >= 0;
+    const int64_t right_matches = std::min(w.right_searches, w.valid_after_confidence);
+    const std::vector<KernelDesc> direct = {
+        match_desc("match_left", w.left_searches, w.left_matches, w, p, cost),
+        match_desc("match_right", w.right_searches, right_matches, w, p, cost)};
+    const std::vector<KernelDesc> running = {
+        match_running_desc("match_left", false, w.left_searches, w.left_matches, w, p, cost),
+        match_running_desc("match_right", true, w.right_searches, right_matches, w, p, cost)};
+    auto total = [&](const std::vector<KernelDesc>& m) {
+        int64_t sum = predict_kernel(m[0], cost).total_cycles();
+        if (lr)
+            sum += predict_kernel(m[1], cost).total_cycles();
+        return sum;
+    };
+    const bool use_running =
+        cost.sad_method == SadMethod::kRunning ||
+        (cost.sad_method == SadMethod::kAuto && total(running) < total(direct));
+    const std::vector<KernelDesc>& match = use_running ? running : direct;
+    out.push_back(match[0]);
     if (p.confidence_threshold >= 0)
         out.push_back(confidence_desc(w, p, cost));
-    if (p.lr_max_diff >= 0) {
+    if (lr) {
         out.push_back(lr_lookup_desc(w, cost));
-        // Right matches are not in every workload; the subpixel loop runs per right search that
-        // the check can use, bounded by the searches themselves.
-        out.push_back(match_desc("match_right", w.right_searches,
-                                 std::min(w.right_searches, w.valid_after_confidence), w, p, cost));
+        out.push_back(match[1]);
         out.push_back(left_right_desc(w, cost));
     }
     out.push_back(triangulation_desc(w, cost));

@@ -95,6 +95,10 @@ ParamSchema build_schema() {
                  "SDRAM through the L2 cache",
                  "assumption: two 360x288 images fit L2 SRAM only with l2.cache_kb=0 "
                  "(dm642-facts.md 10.6)"));
+    s.add(choice("c64x.sad_method", T::kChoice, "auto", "", {"direct", "running", "auto"},
+                 "SAD implementation charged: window sums per feature, running column/row sums "
+                 "over every pixel, or the cheaper of the two for the frame's feature count",
+                 "assumption: the paper does not say (docs/fidelity.md)"));
     // --- Video ports
     s.add(num("vp.fifo_bytes", T::kInt, "5120", "bytes", 256, 1 << 20,
               "capture FIFO per port (Y/Cb/Cr split 2:1:1)", "dm642-facts.md 5 (S12 p.47-48)"));

@@ -112,3 +112,43 @@ TEST(RangingCosts, SyntheticWorkloadUsesThePaperParameters) {
 
 }  // namespace
 }  // namespace dm642
+
+namespace dm642 {
+namespace {
+
+int64_t match_total(const PipelineWorkload& w, SadMethod method) {
+    CostParams c;
+    c.sad_method = method;
+    const auto r = predict_ranging_cost(w, PipelineParams{}, c);
+    return r.find("match_left")->cost.total_cycles() + r.find("match_right")->cost.total_cycles();
+}
+
+TEST(RangingCosts, RunningSumsCostTheSameWhateverTheFeatures) {
+    CostParams c;
+    c.sad_method = SadMethod::kRunning;
+    auto row_update = [&](int64_t searches) {
+        const auto r = predict_ranging_cost(paper_workload(searches), PipelineParams{}, c);
+        const auto& loops = r.find("match_left")->cost.loops;
+        EXPECT_EQ(loops.at(1).name, "row_update");
+        return loops.at(1).cycles;
+    };
+    EXPECT_EQ(row_update(10), row_update(50000));
+    EXPECT_GT(row_update(10), 0);
+}
+
+TEST(RangingCosts, AutoTakesTheCheaperMethod) {
+    for (int64_t searches : {100, 5000, 60000}) {
+        const PipelineWorkload w = paper_workload(searches);
+        const int64_t direct = match_total(w, SadMethod::kDirect);
+        const int64_t running = match_total(w, SadMethod::kRunning);
+        EXPECT_EQ(match_total(w, SadMethod::kAuto), std::min(direct, running)) << searches;
+    }
+    // Sparse features favour the direct form, dense ones the running sums.
+    EXPECT_LT(match_total(paper_workload(100), SadMethod::kDirect),
+              match_total(paper_workload(100), SadMethod::kRunning));
+    EXPECT_GT(match_total(paper_workload(60000), SadMethod::kDirect),
+              match_total(paper_workload(60000), SadMethod::kRunning));
+}
+
+}  // namespace
+}  // namespace dm642
