@@ -258,3 +258,34 @@ TEST(OsParamsTable, SetOverridesReachTheOs) {
 
 }  // namespace
 }  // namespace dm642
+
+namespace dm642 {
+namespace {
+
+using test::Bench;
+
+TEST(OsScheduling, HigherSwiPostedByAnHwiPreemptsALowerSwiMidConsume) {
+    Bench b;
+    sc_core::sc_time lo_end, hi_start;
+    Swi& lo = b.os.create_swi("lo", 1, [&](TaskContext& c) {
+        c.consume(20000);
+        lo_end = c.now();
+    });
+    Swi& hi = b.os.create_swi("hi", 9, [&](TaskContext& c) {
+        hi_start = c.now();
+        c.consume(3000);
+    });
+    b.os.bind_hwi(4, [&](TaskContext& c) { c.swi_post(lo); });
+    b.os.bind_hwi(5, [&](TaskContext& c) { c.swi_post(hi); });
+    b.pulse_at(b.cycle(1000), irq_event::kExtInt4);
+    b.pulse_at(b.cycle(8000), irq_event::kExtInt5);
+    sc_core::sc_start(b.cycle(100000));
+    const uint64_t post_isr = b.p.hwi_entry_cycles + b.p.swi_post_cycles + b.p.hwi_exit_cycles;
+    EXPECT_EQ(hi_start, b.cycle(8000 + post_isr + b.p.swi_run_cycles));
+    EXPECT_EQ(lo_end, b.cycle(1000 + 2 * post_isr + 2 * b.p.swi_run_cycles + 20000 + 3000));
+    EXPECT_EQ(lo.stats().preemptions, 1u);
+    EXPECT_EQ(hi.runs(), 1u);
+}
+
+}  // namespace
+}  // namespace dm642
