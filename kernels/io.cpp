@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -14,6 +16,7 @@
 #include <vector>
 
 #include "kernels/errors.h"
+#include "kernels/pipeline.h"
 
 namespace dm642 {
 
@@ -134,6 +137,40 @@ void write_png_atomic(const std::string& path, const cv::Mat& image) {
     if (!ok)
         throw std::runtime_error(path + ": PNG encoding failed");
     write_bytes_atomic(path, reinterpret_cast<const char*>(buffer.data()), buffer.size());
+}
+
+cv::Mat encode_disparity_u16(const cv::Mat& disparity) {
+    if (disparity.type() != CV_32FC1) {
+        throw std::invalid_argument("encode_disparity_u16: expected a CV_32FC1 map");
+    }
+    cv::Mat out(disparity.size(), CV_16UC1, cv::Scalar(0));
+    for (int y = 0; y < disparity.rows; ++y) {
+        const float* in = disparity.ptr<float>(y);
+        uint16_t* o = out.ptr<uint16_t>(y);
+        for (int x = 0; x < disparity.cols; ++x) {
+            const float d = in[x];
+            if (d == kNoDisparity || !std::isfinite(d) || d < 0)
+                continue;
+            const double scaled = std::round(static_cast<double>(d) * 256.0);
+            o[x] = static_cast<uint16_t>(std::clamp(scaled, 1.0, 65535.0));
+        }
+    }
+    return out;
+}
+
+cv::Mat decode_disparity_u16(const cv::Mat& encoded) {
+    if (encoded.type() != CV_16UC1) {
+        throw std::invalid_argument("decode_disparity_u16: expected a CV_16UC1 image");
+    }
+    cv::Mat out(encoded.size(), CV_32FC1);
+    for (int y = 0; y < encoded.rows; ++y) {
+        const uint16_t* in = encoded.ptr<uint16_t>(y);
+        float* o = out.ptr<float>(y);
+        for (int x = 0; x < encoded.cols; ++x) {
+            o[x] = in[x] == 0 ? kNoDisparity : static_cast<float>(in[x] / 256.0);
+        }
+    }
+    return out;
 }
 
 std::string read_text_file(const std::string& path) {

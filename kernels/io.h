@@ -32,6 +32,14 @@ void write_json_atomic(const std::string& path, const nlohmann::json& json);
 // PNG of any depth OpenCV's encoder accepts (8- or 16-bit, 1/3/4 channels).
 void write_png_atomic(const std::string& path, const cv::Mat& image);
 
+// Disparity maps as 16-bit PNG data, KITTI convention: value = round(d * 256), 0 = no value.
+// Input CV_32FC1 with kNoDisparity (or NaN, or negative) for "none". A true disparity that
+// would round to 0 is stored as 1 (= 1/256 px) so it stays distinguishable from "none";
+// values beyond 65535/256 px saturate at 65535.
+cv::Mat encode_disparity_u16(const cv::Mat& disparity);
+// Back to CV_32FC1 with kNoDisparity where the value is 0.
+cv::Mat decode_disparity_u16(const cv::Mat& encoded);
+
 // Reads a whole text file; InputError naming the file when it is missing or unreadable.
 std::string read_text_file(const std::string& path);
 

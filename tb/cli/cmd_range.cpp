@@ -97,24 +97,6 @@ void validate_range_options(const RangeOptions& o, cv::Size image) {
     }
 }
 
-// KITTI convention: round(d * 256), 0 = no value. A true disparity below 1/512 px would also
-// round to 0, so it is written as 1 (= 1/256 px) to stay distinguishable from "none".
-cv::Mat encode_disparity_png(const cv::Mat& disparity) {
-    cv::Mat out(disparity.size(), CV_16UC1, cv::Scalar(0));
-    for (int y = 0; y < disparity.rows; ++y) {
-        const float* in = disparity.ptr<float>(y);
-        uint16_t* o = out.ptr<uint16_t>(y);
-        for (int x = 0; x < disparity.cols; ++x) {
-            const float d = in[x];
-            if (d == kNoDisparity || !std::isfinite(d) || d < 0)
-                continue;
-            const double scaled = std::round(static_cast<double>(d) * 256.0);
-            o[x] = static_cast<uint16_t>(std::clamp(scaled, 1.0, 65535.0));
-        }
-    }
-    return out;
-}
-
 int64_t count_valid(const cv::Mat& disparity, const cv::Rect& roi) {
     int64_t n = 0;
     for (int y = roi.y; y < roi.y + roi.height; ++y) {
@@ -169,7 +151,7 @@ int run_range(const RangeOptions& o) {
     const std::string json_path = o.out + "/range.json";
     // A stale range.json from an earlier run must not vouch for this run's outputs.
     std::remove(json_path.c_str());
-    write_png_atomic(disparity_path, encode_disparity_png(result.disparity));
+    write_png_atomic(disparity_path, encode_disparity_u16(result.disparity));
 
     nlohmann::json timing = nlohmann::json::object();
     timing["load"] = load_ms;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -10,6 +11,7 @@
 
 #include "kernels/errors.h"
 #include "kernels/io.h"
+#include "kernels/pipeline.h"
 
 namespace dm642 {
 namespace {
@@ -134,6 +136,30 @@ TEST_F(IoTest, UnwritableTargetIsAnInputErrorAndLeavesNothing) {
         ++files;
     }
     EXPECT_EQ(files, 1);  // only "taken"
+}
+
+TEST(DisparityPng, KittiEncodingKeepsZeroDistinctFromNone) {
+    cv::Mat d(1, 7, CV_32FC1);
+    d.at<float>(0, 0) = kNoDisparity;
+    d.at<float>(0, 1) = 0.0f;  // a real zero disparity
+    d.at<float>(0, 2) = 1.5f;
+    d.at<float>(0, 3) = 13.1234f;
+    d.at<float>(0, 4) = std::nanf("");
+    d.at<float>(0, 5) = 300.0f;  // beyond 65535 / 256
+    d.at<float>(0, 6) = 0.001f;  // rounds to 0: kept as 1
+    const cv::Mat e = encode_disparity_u16(d);
+    ASSERT_EQ(e.type(), CV_16UC1);
+    EXPECT_EQ(e.at<uint16_t>(0, 0), 0);
+    EXPECT_EQ(e.at<uint16_t>(0, 1), 1);
+    EXPECT_EQ(e.at<uint16_t>(0, 2), 384);
+    EXPECT_EQ(e.at<uint16_t>(0, 3), 3360);  // round(13.1234 * 256) = round(3359.59)
+    EXPECT_EQ(e.at<uint16_t>(0, 4), 0);
+    EXPECT_EQ(e.at<uint16_t>(0, 5), 65535);
+    EXPECT_EQ(e.at<uint16_t>(0, 6), 1);
+    const cv::Mat back = decode_disparity_u16(e);
+    EXPECT_EQ(back.at<float>(0, 0), kNoDisparity);
+    EXPECT_FLOAT_EQ(back.at<float>(0, 2), 1.5f);
+    EXPECT_NEAR(back.at<float>(0, 3), 13.1234f, 0.5 / 256);
 }
 
 TEST_F(IoTest, MakeDirectories) {
