@@ -54,6 +54,16 @@ TEST(SelectFeatures, RoiLargeValuesAndBadInput) {
                  std::invalid_argument);
 }
 
+TEST(SelectFeatures, MaskMayBeTheMagnitudeObject) {
+    cv::Mat m = ramp(4, 5);  // 0..19
+    const int64_t n = select_features(m, 15, m);
+    EXPECT_EQ(n, 5);
+    ASSERT_EQ(m.type(), CV_8UC1);
+    EXPECT_EQ(cv::countNonZero(m), 5);
+    EXPECT_EQ(m.at<uint8_t>(3, 4), 255);
+    EXPECT_EQ(m.at<uint8_t>(2, 4), 0);  // value 14
+}
+
 TEST(DefaultEdgeThreshold, MedianRule) {
     // 300 values 0..299: the largest t with >= 150 pixels at or above it is 150.
     EXPECT_EQ(median_edge_magnitude(ramp(10, 30)), 150);

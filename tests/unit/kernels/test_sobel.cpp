@@ -88,6 +88,33 @@ TEST(SobelClassic, RoiAndBadInput) {
                  std::invalid_argument);
 }
 
+TEST(SobelOutputs, AliasedAndPreallocatedOutputs) {
+    const cv::Mat src = random_image(23, 31, 11);
+    cv::Mat rx, ry, rm, rd;
+    sobel_classic(src, rx, ry);
+    sobel_8dir(src, rm, rd);
+    // Output == input object: the input must be read intact before it is replaced.
+    cv::Mat a = src.clone(), gy;
+    sobel_classic(a, a, gy);
+    EXPECT_EQ(cv::countNonZero(a != rx), 0);
+    EXPECT_EQ(cv::countNonZero(gy != ry), 0);
+    cv::Mat b = src.clone(), mag;
+    sobel_8dir(b, mag, b);  // direction has src's type and size: must not be written in place
+    EXPECT_EQ(cv::countNonZero(mag != rm), 0);
+    EXPECT_EQ(cv::countNonZero(b != rd), 0);
+    // Preallocated outputs of the wrong size or type are replaced; of the right one, reused.
+    cv::Mat gx(5, 5, CV_8UC1, cv::Scalar(1)), gy2(23, 31, CV_16SC1, cv::Scalar(9));
+    const uint8_t* reused = gy2.data;
+    sobel_classic(src, gx, gy2);
+    EXPECT_EQ(gx.size(), src.size());
+    EXPECT_EQ(gy2.data, reused);
+    EXPECT_EQ(cv::countNonZero(gx != rx), 0);
+    EXPECT_EQ(cv::countNonZero(gy2 != ry), 0);
+    cv::Mat same;
+    EXPECT_THROW(sobel_classic(src, same, same), std::invalid_argument);
+    EXPECT_THROW(sobel_8dir(src, same, same), std::invalid_argument);
+}
+
 TEST(DirectionalMasks, DefinitionAndSymmetry) {
     const auto& m = directional_masks();
     // Mask 0 is the classic Gx; mask 2 responds to brightness increasing upwards, so it is
