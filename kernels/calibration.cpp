@@ -313,10 +313,17 @@ StereoCalibration parse_calibration_yaml(const std::string& text, const std::str
     YAML::Node root;
     try {
         root = YAML::Load(text);
-    } catch (const YAML::ParserException& e) {
+    } catch (const YAML::Exception& e) {
+        // Keep the message one printable line whatever bytes the parser quotes.
+        std::string msg = e.msg;
+        for (char& c : msg) {
+            if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) {
+                c = '?';
+            }
+        }
         throw_input_error(file_name + ":" + std::to_string(e.mark.line + 1) + ":" +
                               std::to_string(e.mark.column + 1),
-                          "", "YAML syntax error: " + e.msg);
+                          "", "YAML syntax error: " + msg);
     }
     const YamlReader reader(file_name);
     if (!root || root.IsNull())
@@ -513,6 +520,9 @@ StereoCalibration load_middlebury_calib(const std::string& path) {
 
 StereoCalibration load_calibration(const std::string& path) {
     const std::string text = read_text_file(path);
+    if (text.find('\0') != std::string::npos) {
+        throw_input_error(path, "", "binary file; expected a project YAML or Middlebury calib.txt");
+    }
     if (looks_like_middlebury(text))
         return parse_middlebury_calib(text, path);
     return parse_calibration_yaml(text, path);

@@ -172,6 +172,27 @@ TEST(Calibration, MissingFileNamesIt) {
     }
 }
 
+TEST(Calibration, FormatIsToldByContentNotExtension) {
+    const std::string path = std::filesystem::temp_directory_path().string() + "/dm642_calib_mb_" +
+                             std::to_string(::getpid()) + ".yaml";
+    write_text_atomic(path, read_text_file(kDir + "middlebury_minimal.txt"));
+    const StereoCalibration c = load_calibration(path);
+    std::remove(path.c_str());
+    EXPECT_TRUE(c.rectified);
+    EXPECT_DOUBLE_EQ(c.baseline_mm(), 60);
+}
+
+TEST(Calibration, BinaryAndForeignFilesAreRejected) {
+    const std::string png = std::string(DM642_TEST_DATA) + "/middlebury2001/tsukuba/imL.png";
+    EXPECT_THROW(load_calibration(png), InputError);
+    try {
+        load_calibration(std::string(DM642_TEST_DATA) + "/opencv_stereo_calib/intrinsics.yml");
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("unknown field"), std::string::npos) << e.what();
+    }
+}
+
 TEST(Calibration, SizeCheckAgainstImages) {
     const StereoCalibration c = load_calibration(kDir + "middlebury_messy.txt");
     EXPECT_NO_THROW(check_calibration_fits(c, cv::Size(640, 480), "x.txt"));
