@@ -1,0 +1,216 @@
+#include "models/board/board.h"
+
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+#include "models/core/params.h"
+
+namespace dm642 {
+
+L2BusPort::L2BusPort(sc_core::sc_module_name name, L2Controller& l2)
+    : sc_core::sc_module(name), in("in"), l2_(l2) {
+    in.register_b_transport(this, &L2BusPort::transport);
+    in.register_transport_dbg(this, &L2BusPort::transport_dbg);
+    in.register_get_direct_mem_ptr(this, &L2BusPort::get_direct_mem_ptr);
+}
+
+void L2BusPort::transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay) {
+    l2_.transport(tx, delay);
+}
+
+unsigned int L2BusPort::transport_dbg(tlm::tlm_generic_payload& tx) {
+    return l2_.transport_dbg(tx);
+}
+
+bool L2BusPort::get_direct_mem_ptr(tlm::tlm_generic_payload& tx, tlm::tlm_dmi& dmi) {
+    return l2_.get_direct_mem_ptr(tx, dmi);
+}
+
+namespace {
+
+uint64_t cpu_hz(const Config& config) {
+    return mhz_to_hz(config.get_double("cpu.clock_mhz"));
+}
+
+}  // namespace
+
+Board::Board(sc_core::sc_module_name name, const Config& config) : Board(name, config, Options{}) {}
+
+Board::Board(sc_core::sc_module_name name, const Config& config, const Options& options)
+    : sc_core::sc_module(name),
+      debug_port("debug_port"),
+      cpu_clock_("cpu", cpu_hz(config)),
+      edma_clock_("edma", EdmaConfig::from_config(config).clock_hz),
+      peripheral_clock_("cfgbus", cpu_hz(config) / kPeripheralClockDivider),
+      bus_("bus") {
+    check_time_resolution();
+
+    emif_ = std::make_unique<Emif>("emif", EmifConfig::from(config));
+    l2_ = std::make_unique<L2Controller>("l2", L2Config::from(config));
+    l2_port_ = std::make_unique<L2BusPort>("l2_bus_port", *l2_);
+    edma_ = std::make_unique<Edma>("edma", edma_clock_, EdmaConfig::from_config(config));
+    intc_ = std::make_unique<InterruptSelector>("intc", peripheral_clock_);
+    for (unsigned i = 0; i < kTimers; ++i)
+        timer_[i] = std::make_unique<Timer>(("timer" + std::to_string(i)).c_str(), cpu_clock_);
+    for (unsigned i = 0; i < kVideoPorts; ++i) {
+        vport_[i] =
+            std::make_unique<VideoPort>(("vp" + std::to_string(i)).c_str(), peripheral_clock_,
+                                        VideoPort::Settings::from_config(config, i));
+    }
+    const auto run_frames = static_cast<uint64_t>(config.get_int("run.frames"));
+    for (unsigned i = 0; i < kCameras; ++i) {
+        CameraTiming timing;
+        if (options.camera_timing[i]) {
+            timing = *options.camera_timing[i];
+        } else {
+            timing = camera_timing_from(config, i == 1);
+            timing.frames = run_frames;
+        }
+        // The provider is looked up at every frame so set_frame_source() may come after
+        // construction; an empty image ends the camera's stream.
+        camera_[i] = std::make_unique<Tvp5150Camera>(
+            i == 0 ? "camera_left" : "camera_right", timing,
+            [this, i](uint64_t k) { return frame_source_[i] ? frame_source_[i](k) : cv::Mat(); });
+        camera_[i]->bind(*vport_[i]);
+    }
+    cpu_ = std::make_unique<C64xCore>("cpu", cpu_clock_);
+    if (options.with_os)
+        os_ = std::make_unique<Os>("os", *cpu_, *timer_[0], OsParams::from_config(config));
+
+    // Masters: the core reaches everything through its L2 controller (SRAM and cache inside,
+    // the rest forwarded on `ext`); the EDMA's TC and the debug port enter the Bus directly.
+    cpu_->out.bind(l2_->in);
+    l2_->ext.bind(bus_.in);
+    edma_->out.bind(bus_.in);
+    debug_port.bind(bus_.in);
+
+    // Targets in address-map order.
+    const uint64_t sram = l2_->config().sram_bytes();
+    if (sram > 0)
+        map(RegionId::kL2Sram, sram, l2_port_->in);
+    map(RegionId::kEmifRegisters, address_region(RegionId::kEmifRegisters).size,
+        emif_->registers().in);
+    map(RegionId::kCacheRegisters, address_region(RegionId::kCacheRegisters).size,
+        l2_->registers().in);
+    map(RegionId::kTimer0, Timer::kWindowBytes, timer_[0]->in);
+    map(RegionId::kTimer1, Timer::kWindowBytes, timer_[1]->in);
+    map(RegionId::kInterruptSelector, InterruptSelector::kWindowBytes, intc_->in);
+    map(RegionId::kEdma, edma_reg::kWindowBytes, edma_->in);
+    map(RegionId::kTimer2, Timer::kWindowBytes, timer_[2]->in);
+    for (unsigned i = 0; i < kVideoPorts; ++i) {
+        map(static_cast<RegionId>(static_cast<unsigned>(RegionId::kVp0Registers) + i),
+            vp::kRegisterWindowBytes, vport_[i]->in);
+    }
+    map(RegionId::kQdma, edma_reg::kQdmaWindowBytes, edma_->qdma.in);
+    for (unsigned i = 0; i < kVideoPorts; ++i) {
+        map(static_cast<RegionId>(static_cast<unsigned>(RegionId::kVp0Fifo) + i),
+            vp::kFifoWindowBytes, vport_[i]->fifo_in);
+    }
+    const uint64_t sdram_bytes = emif_->sdram().geometry().size_bytes;
+    if (sdram_bytes > address_region(RegionId::kSdramCe0).size)
+        throw std::invalid_argument("board: sdram.size_mb exceeds the 256 MiB CE0 space");
+    map(RegionId::kSdramCe0, sdram_bytes, emif_->data);
+
+    wire_events();
+}
+
+Board::~Board() = default;
+
+void Board::map_bound(RegionId id, uint64_t size) {
+    const AddressRegion& r = address_region(id);
+    if (size > r.size)
+        throw std::logic_error(std::string("board: ") + r.name + " larger than its window");
+    bus_.map(r.base, size, next_target_++, r.name);
+    mapped_.push_back({&r, r.base, size});
+}
+
+void Board::wire_events() {
+    for (unsigned p = 0; p < kVideoPorts; ++p) {
+        for (unsigned k = 0; k < 3; ++k)
+            vport_[p]->edma_event[k].bind(*edma_, kVpEdmaEvent[p][k]);
+        vport_[p]->irq.bind(*intc_, kVpIrqEvent[p]);
+    }
+    for (unsigned t = 0; t < kTimers; ++t) {
+        timer_[t]->tint.bind(*intc_, kTimerIrqEvent[t]);
+        timer_[t]->tint_edma.bind(*edma_, kTimerEdmaEvent[t]);
+    }
+    edma_->irq.bind(*intc_, kEdmaIrqEvent);
+    intc_->bind_cpu(*cpu_);
+}
+
+void Board::set_frame_source(unsigned camera, Tvp5150Camera::FrameProvider frames) {
+    frame_source_.at(camera) = std::move(frames);
+}
+
+Os& Board::os() {
+    if (!os_)
+        throw std::logic_error("board: built without the DSP/BIOS layer");
+    return *os_;
+}
+
+void Board::dump_address_map(std::ostream& out) const {
+    char line[256];
+    std::snprintf(line, sizeof line, "%-12s %-10s %-10s %-10s %s\n", "region", "base", "end",
+                  "size", "model");
+    out << line;
+    for (const MappedRegion& m : mapped_) {
+        std::snprintf(line, sizeof line, "%-12s 0x%08llX 0x%08llX 0x%08llX %s\n", m.region->name,
+                      static_cast<unsigned long long>(m.base),
+                      static_cast<unsigned long long>(m.base + m.size - 1),
+                      static_cast<unsigned long long>(m.size), m.region->model);
+        out << line;
+    }
+}
+
+std::string Board::address_map_text() const {
+    std::ostringstream s;
+    dump_address_map(s);
+    return s.str();
+}
+
+namespace {
+
+void prepare(tlm::tlm_generic_payload& tx, tlm::tlm_command cmd, uint64_t address, void* data,
+             unsigned length) {
+    tx.set_command(cmd);
+    tx.set_address(address);
+    tx.set_data_ptr(static_cast<unsigned char*>(data));
+    tx.set_data_length(length);
+    tx.set_streaming_width(length);
+    tx.set_byte_enable_ptr(nullptr);
+    tx.set_dmi_allowed(false);
+    tx.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+}
+
+}  // namespace
+
+unsigned Board::debug_read(uint64_t address, void* data, unsigned length,
+                           tlm::tlm_response_status* status) {
+    tlm::tlm_generic_payload tx;
+    prepare(tx, tlm::TLM_READ_COMMAND, address, data, length);
+    const unsigned n = debug_port->transport_dbg(tx);
+    if (status != nullptr)
+        *status = tx.get_response_status();
+    return n;
+}
+
+unsigned Board::debug_write(uint64_t address, const void* data, unsigned length,
+                            tlm::tlm_response_status* status) {
+    tlm::tlm_generic_payload tx;
+    prepare(tx, tlm::TLM_WRITE_COMMAND, address, const_cast<void*>(data), length);
+    const unsigned n = debug_port->transport_dbg(tx);
+    if (status != nullptr)
+        *status = tx.get_response_status();
+    return n;
+}
+
+tlm::tlm_response_status Board::transport(tlm::tlm_command cmd, uint64_t address, void* data,
+                                          unsigned length, sc_core::sc_time& delay) {
+    tlm::tlm_generic_payload tx;
+    prepare(tx, cmd, address, data, length);
+    debug_port->b_transport(tx, delay);
+    return tx.get_response_status();
+}
+
+}  // namespace dm642
