@@ -290,21 +290,21 @@ MatchStats match_fast(const cv::Mat& ref, const cv::Mat& other, const cv::Mat& m
     }
 
     for (int y = r; y < h - r; ++y) {
-        if (y > r) {
-            const uint8_t* a_in = ref.ptr<uint8_t>(y + r);
-            const uint8_t* a_out = ref.ptr<uint8_t>(y - r - 1);
+        // The column slide (one row down) and the window slide (one column right) run in one
+        // pass over x, so the column sums a window needs are still in L1 when it reads them.
+        const bool slide = y > r;
+        const uint8_t* a_in = slide ? ref.ptr<uint8_t>(y + r) : nullptr;
+        const uint8_t* a_out = slide ? ref.ptr<uint8_t>(y - r - 1) : nullptr;
+        if (slide)
             load_row(y + r);
-            const uint8_t* p_in = padded_row(y + r);
-            const uint8_t* p_out = padded_row(y - r - 1);
-            for (int x = 0; x < w; ++x) {
-                const uint8_t ai = a_in[x];
-                const uint8_t ao = a_out[x];
-                const uint8_t* __restrict bi = p_in + offset(x);
-                const uint8_t* __restrict bo = p_out + offset(x);
-                T* __restrict cs = colsum.data() + static_cast<size_t>(x) * dp;
-                slide_column(cs, bi, bo, ai, ao, dp);
+        const uint8_t* p_in = padded_row(y + r);
+        const uint8_t* p_out = slide ? padded_row(y - r - 1) : nullptr;
+        auto slide_to = [&](int x) {
+            if (slide) {
+                slide_column(colsum.data() + static_cast<size_t>(x) * dp, p_in + offset(x),
+                             p_out + offset(x), a_in[x], a_out[x], dp);
             }
-        }
+        };
         // Only the span between the first and the last wanted pixel of the row is swept, or
         // the whole row when the right map is derived from it.
         int x0 = r;
@@ -315,35 +315,22 @@ MatchStats match_fast(const cv::Mat& ref, const cv::Mat& other, const cv::Mat& m
                 ++x0;
             while (x1 >= x0 && m[x1] == 0)
                 --x1;
-            if (x0 > x1)
+            if (x0 > x1) {
+                for (int x = 0; x < w; ++x)
+                    slide_to(x);
                 continue;
+            }
         }
         const int s0 = right != nullptr ? r : x0;
         const int s1 = right != nullptr ? w - 1 - r : x1;
-        // vol[x * dp + k]: the window SAD at (x, y) and disparity min + k, slid along x.
-        T* v0 = vol.data() + static_cast<size_t>(s0) * dp;
-        std::fill(v0, v0 + dp, T{0});
-        for (int x = s0 - r; x <= s0 + r; ++x) {
-            const T* cs = colsum.data() + static_cast<size_t>(x) * dp;
-            for (int k = 0; k < dp; ++k)
-                v0[k] = static_cast<T>(v0[k] + cs[k]);
-        }
         float* out = disparity.ptr<float>(y);
         int32_t* out_cost = min_cost != nullptr ? min_cost->ptr<int32_t>(y) : nullptr;
-        for (int x = s0; x <= s1; ++x) {
-            const T* __restrict box_prev = vol.data() + static_cast<size_t>(x - 1) * dp;
-            T* __restrict box = vol.data() + static_cast<size_t>(x) * dp;
-            if (x > s0) {
-                const T* __restrict cs_in = colsum.data() + static_cast<size_t>(x + r) * dp;
-                const T* __restrict cs_out = colsum.data() + static_cast<size_t>(x - r - 1) * dp;
-                for (int k = 0; k < dp; ++k)
-                    box[k] = static_cast<T>(box_prev[k] + cs_in[k] - cs_out[k]);
-            }
+        auto search = [&](int x, const T* box) {
             if (x < x0 || x > x1 || (m != nullptr && m[x] == 0))
-                continue;
+                return;
             const int n = range_count(x, w, r, p, reference);
             if (n <= 0)
-                continue;
+                return;
             ++stats.searches;
             float d = 0;
             int32_t c = 0;
@@ -353,7 +340,30 @@ MatchStats match_fast(const cv::Mat& ref, const cv::Mat& other, const cv::Mat& m
                 if (out_cost != nullptr)
                     out_cost[x] = c;
             }
+        };
+        for (int x = 0; x <= s0 + r; ++x)
+            slide_to(x);
+        // vol[x * dp + k]: the window SAD at (x, y) and disparity min + k, slid along x.
+        T* v0 = vol.data() + static_cast<size_t>(s0) * dp;
+        std::fill(v0, v0 + dp, T{0});
+        for (int x = s0 - r; x <= s0 + r; ++x) {
+            const T* cs = colsum.data() + static_cast<size_t>(x) * dp;
+            for (int k = 0; k < dp; ++k)
+                v0[k] = static_cast<T>(v0[k] + cs[k]);
         }
+        search(s0, v0);
+        for (int x = s0 + 1; x <= s1; ++x) {
+            slide_to(x + r);
+            const T* __restrict box_prev = vol.data() + static_cast<size_t>(x - 1) * dp;
+            T* __restrict box = vol.data() + static_cast<size_t>(x) * dp;
+            const T* __restrict cs_in = colsum.data() + static_cast<size_t>(x + r) * dp;
+            const T* __restrict cs_out = colsum.data() + static_cast<size_t>(x - r - 1) * dp;
+            for (int k = 0; k < dp; ++k)
+                box[k] = static_cast<T>(box_prev[k] + cs_in[k] - cs_out[k]);
+            search(x, box);
+        }
+        for (int x = s1 + r + 1; x < w; ++x)
+            slide_to(x);
         if (right == nullptr)
             continue;
         // Right view from the same sums: SAD_right(xr, d) = SAD_left(xr + d, d), searched only
