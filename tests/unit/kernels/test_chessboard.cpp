@@ -2,7 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
 #include <string>
+#include <vector>
+
+#include <unistd.h>
 
 #include "kernels/chessboard.h"
 #include "kernels/errors.h"
@@ -59,6 +65,26 @@ TEST(Chessboard, WrongBoardFindsTooFewPairs) {
     options.board = cv::Size(5, 4);
     options.square_mm = 25;
     EXPECT_THROW(calibrate_stereo_chessboard(left, right, options), InputError);
+}
+
+TEST(Chessboard, PairsWithoutTheBoardAreSkippedAndReported) {
+    // Three real pairs plus one where the left view shows no board (a flat grey picture).
+    const std::string blank = std::filesystem::temp_directory_path().string() + "/dm642_blank_" +
+                              std::to_string(::getpid()) + ".png";
+    cv::imwrite(blank, cv::Mat(480, 640, CV_8UC1, cv::Scalar(128)));
+    std::vector<std::string> left = expand_glob(kDir + "/left0[1-3].jpg", "--left-glob");
+    std::vector<std::string> right = expand_glob(kDir + "/right0[1-3].jpg", "--right-glob");
+    left.push_back(blank);
+    right.push_back(kDir + "/right04.jpg");
+    ChessboardOptions options;
+    options.square_mm = 25;
+    const ChessboardCalibration result = calibrate_stereo_chessboard(left, right, options);
+    std::remove(blank.c_str());
+    ASSERT_EQ(result.skipped.size(), 1u);
+    EXPECT_EQ(result.skipped[0].left, blank);
+    EXPECT_EQ(result.skipped[0].reason, "board not found in the left image");
+    EXPECT_EQ(result.used_left.size(), 3u);
+    EXPECT_GT(result.rms_px, 0);
 }
 
 TEST(Chessboard, RealPairsCalibrateBelowOnePixelRms) {
