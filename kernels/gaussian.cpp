@@ -1,8 +1,9 @@
 // Fixed-point separable Gaussian. Horizontal pass: uint8 x Q8 taps -> uint16 kept unrounded
 // (Q8), vertical pass: uint16 x Q8 taps -> uint32 (Q16), one rounding at the end. That is the
 // same arithmetic as OpenCV's bit-exact 8-bit GaussianBlur, so only the tap quantisation can
-// make the two differ. Loops run tap-outer, pixel-inner so every inner loop is a plain
-// element-wise array expression that GCC vectorises with SSE2.
+// make the two differ. Every inner loop is a plain element-wise array expression that GCC
+// vectorises with SSE2; for Q8 taps the vertical pass runs in 16-bit lanes (byte split, see
+// vertical_row) with the same exact result.
 #include "kernels/gaussian.h"
 
 #include <algorithm>
@@ -123,6 +124,30 @@ void vertical_row(const uint16_t* const* rows, int w, int r, const uint16_t* tap
         const uint16_t* __restrict row[2 * R + 1];
         for (int i = 0; i <= 2 * R; ++i)
             row[i] = rows[i];
+        if (shift == 16) {
+            // Q8 x Q8 in 16-bit lanes (twice as many per register as 32-bit): split each
+            // horizontal sum H = 256 hi + lo into bytes, so A = sum t hi and B = sum t lo are
+            // each at most 255 * 256 and fit uint16. Then V = 256 A + B and
+            // (V + 2^15) >> 16 = (A + (B >> 8) + 128) >> 8 exactly, where A + (B >> 8) <= 65280
+            // because the result is at most 255.
+            uint16_t t16[R + 1];
+            for (int k = 0; k <= R; ++k)
+                t16[k] = static_cast<uint16_t>(taps[k]);
+            for (int x = 0; x < w; ++x) {
+                const uint16_t c = row[R][x];
+                uint16_t hi = static_cast<uint16_t>(t16[0] * (c >> 8));
+                uint16_t lo = static_cast<uint16_t>(t16[0] * (c & 0xFF));
+                for (int k = 1; k <= R; ++k) {
+                    const uint16_t m = row[R - k][x], p = row[R + k][x];
+                    hi = static_cast<uint16_t>(hi +
+                                               t16[k] * static_cast<uint16_t>((m >> 8) + (p >> 8)));
+                    lo = static_cast<uint16_t>(
+                        lo + t16[k] * static_cast<uint16_t>((m & 0xFF) + (p & 0xFF)));
+                }
+                d[x] = static_cast<uint8_t>(static_cast<uint16_t>(hi + (lo >> 8) + 128) >> 8);
+            }
+            return;
+        }
         for (int x = 0; x < w; ++x) {
             uint32_t a = half + tk[0] * row[R][x];
             for (int k = 1; k <= R; ++k)
