@@ -545,15 +545,13 @@ std::vector<KernelDesc> describe_ranging(const PipelineWorkload& w, const Pipeli
     const std::vector<KernelDesc> running = {
         match_running_desc("match_left", false, w.left_searches, w.left_matches, w, p, cost),
         match_running_desc("match_right", true, w.right_searches, right_matches, w, p, cost)};
-    auto total = [&](const std::vector<KernelDesc>& m) {
-        int64_t sum = predict_kernel(m[0], cost).total_cycles();
-        if (lr)
-            sum += predict_kernel(m[1], cost).total_cycles();
-        return sum;
-    };
+    // The choice rests on the left search only: the firmware knows the feature count when
+    // matching starts, not yet how many right searches the check will need. The same method
+    // then serves the right reference, so a frame charged stage by stage stays consistent.
     const bool use_running =
         cost.sad_method == SadMethod::kRunning ||
-        (cost.sad_method == SadMethod::kAuto && total(running) < total(direct));
+        (cost.sad_method == SadMethod::kAuto && predict_kernel(running[0], cost).total_cycles() <
+                                                    predict_kernel(direct[0], cost).total_cycles());
     const std::vector<KernelDesc>& match = use_running ? running : direct;
     out.push_back(match[0]);
     if (p.confidence_threshold >= 0)

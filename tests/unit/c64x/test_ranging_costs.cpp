@@ -119,8 +119,7 @@ namespace {
 int64_t match_total(const PipelineWorkload& w, SadMethod method) {
     CostParams c;
     c.sad_method = method;
-    const auto r = predict_ranging_cost(w, PipelineParams{}, c);
-    return r.find("match_left")->cost.total_cycles() + r.find("match_right")->cost.total_cycles();
+    return predict_ranging_cost(w, PipelineParams{}, c).find("match_left")->cost.total_cycles();
 }
 
 TEST(RangingCosts, RunningSumsCostTheSameWhateverTheFeatures) {
