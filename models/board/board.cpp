@@ -48,7 +48,6 @@ Board::Board(sc_core::sc_module_name name, const Config& config, const Options& 
 
     emif_ = std::make_unique<Emif>("emif", EmifConfig::from(config));
     l2_ = std::make_unique<L2Controller>("l2", L2Config::from(config));
-    l2_port_ = std::make_unique<L2BusPort>("l2_bus_port", *l2_);
     edma_ = std::make_unique<Edma>("edma", edma_clock_, EdmaConfig::from_config(config));
     intc_ = std::make_unique<InterruptSelector>("intc", peripheral_clock_);
     for (unsigned i = 0; i < kTimers; ++i)
@@ -87,8 +86,11 @@ Board::Board(sc_core::sc_module_name name, const Config& config, const Options& 
 
     // Targets in address-map order.
     const uint64_t sram = l2_->config().sram_bytes();
-    if (sram > 0)
+    if (sram > 0) {
+        // Only with SRAM: an unbound port would fail elaboration.
+        l2_port_ = std::make_unique<L2BusPort>("l2_bus_port", *l2_);
         map(RegionId::kL2Sram, sram, l2_port_->in);
+    }
     map(RegionId::kEmifRegisters, address_region(RegionId::kEmifRegisters).size,
         emif_->registers().in);
     map(RegionId::kCacheRegisters, address_region(RegionId::kCacheRegisters).size,
