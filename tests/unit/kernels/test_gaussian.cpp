@@ -209,6 +209,22 @@ TEST(GaussianBlur, InPlaceAndRoiAndTinyImages) {
     }
 }
 
+TEST(GaussianBlur, SizeOneIsIdentityAndLargeKernelsFollowOpenCv) {
+    const cv::Mat src = load_grey(kImages[1]);
+    ASSERT_FALSE(src.empty());
+    cv::Mat same;
+    gaussian_blur(src, same, make_gaussian_kernel(1, 0.5));
+    EXPECT_EQ(cv::countNonZero(same != src), 0);
+    // A radius beyond the compiled ones and a kernel wider than a tiny image.
+    cv::Mat ours, ref, diff;
+    gaussian_blur(src, ours, make_gaussian_kernel(31, 5.0));
+    cv::GaussianBlur(src, ref, cv::Size(31, 31), 5.0, 5.0, cv::BORDER_REFLECT_101);
+    cv::absdiff(ours, ref, diff);
+    double max_diff = 0;
+    cv::minMaxLoc(diff, nullptr, &max_diff);
+    EXPECT_LE(max_diff, 1.0);
+}
+
 TEST(Reflect101, MatchesOpenCv) {
     for (int len : {1, 2, 3, 7}) {
         for (int p = -15; p < len + 15; ++p) {
