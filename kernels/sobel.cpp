@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace dm642 {
@@ -20,8 +21,8 @@ void check_src(const cv::Mat& src, const char* who) {
 }
 
 // Three padded lines (rows y-1, y, y+1 of the source, reflected at the image edges), each
-// w + 2 samples long, line(...)[0] being column -1. A ring: moving to the next row pads one
-// new source row, not three.
+// w + 2 samples long, up()[0] being column -1. A ring: moving to the next row pads one new
+// source row, not three.
 class PaddedRows {
 public:
     // src must outlive this object.
@@ -31,7 +32,8 @@ public:
         const int h = src_.rows;
         for (int i = 0; i < 3; ++i) {
             const int row = reflect_101(y - 1 + i, h);
-            // Slot (y - 1 + i) mod 3 held row y - 2 + i of the previous step when y > 0.
+            // Row y - 1 + i lives in slot (y - 1 + i) mod 3, so the step from y - 1 to y keeps
+            // two slots and refills one (away from the borders, where reflection repeats rows).
             const int s = (y - 1 + i + 3) % 3;
             if (slot_row_[s] != row)
                 fill(s, row);
