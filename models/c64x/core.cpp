@@ -203,9 +203,11 @@ void C64xCore::end_interrupt(ExecContext& handler) {
         gie_ = true;  // B IRP restores GIE from PGIE, which was set when the ISR was taken
     }
     // Take the next pending interrupt before the interrupted context is resumed, as the
-    // hardware does when IFR still has enabled bits on return.
-    try_take_interrupt();
+    // hardware does when IFR still has enabled bits on return. Block first: when the pending
+    // interrupt is this handler's own (a second edge during the ISR), taking it makes the
+    // handler ready again, and a later block() would drop that and hang the CPU in the ISR.
     block(handler);
+    try_take_interrupt();
 }
 
 void C64xCore::set_ier(uint32_t value) {
