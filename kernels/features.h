@@ -9,6 +9,9 @@
 namespace dm642 {
 
 // magnitude CV_16UC1 -> mask CV_8UC1 (255 = feature). Returns the number of features.
+// A feature is magnitude >= threshold: threshold <= 0 selects every pixel, > 65535 none.
+// mask may be the magnitude object; throws std::invalid_argument on an empty or
+// non-CV_16UC1 magnitude.
 int64_t select_features(const cv::Mat& magnitude, int threshold, cv::Mat& mask);
 
 // The threshold the pipeline uses when its edge_threshold is 0 (rule and rationale in
