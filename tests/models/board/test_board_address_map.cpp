@@ -181,3 +181,26 @@ TEST(BoardAddressMap, CpuReachesPeripheralsThroughItsL2Controller) {
     });
     EXPECT_GT(ctx.stats().stall_cycles, 0u);
 }
+
+TEST(BoardAddressMap, CachedSdramReadIsAnL2LineFillAtTheEmif) {
+    Config cfg;  // l2.cache_kb = 64, l2.sdram_cacheable = true
+    Board board("board", cfg, Board::Options{{}, false});
+    ExecContext& ctx = board.cpu().create_context("probe", 1, ContextKind::kTask);
+    board.sdram().data()[0x2000] = 0x77;
+    run_at_time_zero([&] {
+        board.cpu().make_ready(ctx);
+        board.cpu().wait_dispatch(ctx);
+        uint8_t v = 0;
+        EXPECT_EQ(board.cpu().transport(ctx, tlm::TLM_READ_COMMAND, kSdramBase + 0x2000, &v, 1),
+                  tlm::TLM_OK_RESPONSE);
+        EXPECT_EQ(v, 0x77);
+        // The same 128-byte line again: an L2 hit, no second fill.
+        EXPECT_EQ(board.cpu().transport(ctx, tlm::TLM_READ_COMMAND, kSdramBase + 0x2040, &v, 1),
+                  tlm::TLM_OK_RESPONSE);
+        board.cpu().block(ctx);
+    });
+    EXPECT_EQ(board.l2().stats().cache_misses, 1u);
+    EXPECT_EQ(board.l2().stats().cache_hits, 1u);
+    EXPECT_EQ(board.emif().stats(MasterKind::kL2Cache).bytes_read, 128u);
+    EXPECT_EQ(board.emif().stats(MasterKind::kCpu).bursts, 0u);
+}
