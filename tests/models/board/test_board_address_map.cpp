@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "models/board/address_map.h"
 #include "models/board/board.h"
@@ -203,4 +205,23 @@ TEST(BoardAddressMap, CachedSdramReadIsAnL2LineFillAtTheEmif) {
     EXPECT_EQ(board.l2().stats().cache_hits, 1u);
     EXPECT_EQ(board.emif().stats(MasterKind::kL2Cache).bytes_read, 128u);
     EXPECT_EQ(board.emif().stats(MasterKind::kCpu).bursts, 0u);
+}
+
+TEST(BoardAddressMap, TheBoardPageListsEveryRegionAtItsBase) {
+    std::ifstream in(std::string(DM642_SOURCE_DIR) + "/docs/models/board.md");
+    ASSERT_TRUE(in.good());
+    std::vector<std::string> rows;
+    for (std::string line; std::getline(in, line);) {
+        if (line.rfind("| ", 0) == 0)
+            rows.push_back(line);
+    }
+    for (const AddressRegion& r : kAddressMap) {
+        char base[16];
+        std::snprintf(base, sizeof base, "0x%08llX", static_cast<unsigned long long>(r.base));
+        const std::string head = std::string("| ") + r.name + " | " + base + " |";
+        const bool listed = std::any_of(rows.begin(), rows.end(), [&](const std::string& row) {
+            return row.rfind(head, 0) == 0;
+        });
+        EXPECT_TRUE(listed) << head;
+    }
 }

@@ -194,6 +194,8 @@ TEST(BoardCapture, StereoFieldsLandBitExactInTheSdramRingWithZeroOverruns) {
     constexpr uint64_t kFrames = 100;
     Config cfg;
     cfg.set("run.frames", std::to_string(kFrames), "test");
+    // Free-running cameras: each frame starts up to 20 us late (different seeds per camera).
+    cfg.set("camera.jitter_us", "20", "test");
     Board board("board", cfg);
     for (unsigned cam = 0; cam < 2; ++cam)
         board.set_frame_source(cam, [cam](uint64_t k) { return source_frame(k, cam == 1); });
