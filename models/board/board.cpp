@@ -76,6 +76,12 @@ Board::Board(sc_core::sc_module_name name, const Config& config, const Options& 
     cpu_ = std::make_unique<C64xCore>("cpu", cpu_clock_);
     if (options.with_os)
         os_ = std::make_unique<Os>("os", *cpu_, *timer_[0], OsParams::from_config(config));
+    // The traffic master uses the EMIF's burst API directly (no address decoding: its trace
+    // holds SDRAM offsets), so it competes with the EDMA at burst granularity by priority.
+    if (!options.traffic.empty()) {
+        traffic_ = std::make_unique<EmifTrafficMaster>("traffic", *emif_, options.traffic,
+                                                       options.traffic_priority);
+    }
 
     // Masters: the core reaches everything through its L2 controller (SRAM and cache inside,
     // the rest forwarded on `ext`); the EDMA's TC and the debug port enter the Bus directly.

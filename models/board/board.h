@@ -33,6 +33,7 @@
 #include "models/dspbios/os.h"
 #include "models/edma/edma.h"
 #include "models/emif/emif.h"
+#include "models/emif/traffic.h"
 #include "models/intc/interrupt_selector.h"
 #include "models/timer/timer.h"
 #include "models/tvp5150/camera.h"
@@ -72,6 +73,10 @@ public:
         // Build the DSP/BIOS layer (it owns timer 0 and starts the CLK tick at t = 0). Off for
         // benches that only need the data path, so a run can end when the cameras stop.
         bool with_os = true;
+        // Background EMIF traffic (the scenario's traffic CSV) as master kTraffic; no master
+        // is built when empty. Priority 0 = urgent .. 3 = low.
+        std::vector<TrafficRequest> traffic;
+        uint8_t traffic_priority = 3;
     };
 
     // A bus master port for tests and loaders: transactions enter the Bus like the EDMA's.
@@ -107,6 +112,8 @@ public:
     // Throws std::logic_error when the board was built with_os = false.
     Os& os();
     bool has_os() const { return os_ != nullptr; }
+    // nullptr when Options::traffic was empty.
+    EmifTrafficMaster* traffic() { return traffic_.get(); }
 
     // --- Address map
     struct MappedRegion {
@@ -154,6 +161,7 @@ private:
     std::array<Tvp5150Camera::FrameProvider, kCameras> frame_source_;
     std::unique_ptr<C64xCore> cpu_;
     std::unique_ptr<Os> os_;
+    std::unique_ptr<EmifTrafficMaster> traffic_;
     std::vector<MappedRegion> mapped_;
     unsigned next_target_ = 0;
 };

@@ -33,11 +33,17 @@ const Board::MappedRegion* find(const Board& board, RegionId id) {
     return nullptr;
 }
 
+Board::Options no_os() {
+    Board::Options o;
+    o.with_os = false;
+    return o;
+}
+
 }  // namespace
 
 TEST(BoardAddressMap, EveryWindowAnswersAndTheGapsAreAddressErrors) {
     Config cfg;  // l2.cache_kb = 64 -> 192 KiB SRAM; sdram.size_mb = 32
-    Board board("board", cfg, Board::Options{{}, false});
+    Board board("board", cfg, no_os());
     std::cout << board.address_map_text();
 
     // Every table row is mapped, at its base, in table order.
@@ -136,7 +142,7 @@ TEST(BoardAddressMap, AllCacheL2LeavesNoSramWindowAndAllSramMapsTheWholeL2) {
     Config cfg;
     cfg.set("l2.cache_kb", "256", "test");
     cfg.set("sdram.size_mb", "64", "test");
-    Board board("board", cfg, Board::Options{{}, false});
+    Board board("board", cfg, no_os());
     for (const Board::MappedRegion& m : board.address_map())
         EXPECT_NE(m.region->id, RegionId::kL2Sram);
     EXPECT_EQ(board.address_map().size(), kAddressRegionCount - 1);
@@ -152,7 +158,7 @@ TEST(BoardAddressMap, AllCacheL2LeavesNoSramWindowAndAllSramMapsTheWholeL2) {
 TEST(BoardAddressMap, CpuReachesPeripheralsThroughItsL2Controller) {
     Config cfg;
     cfg.set("l2.cache_kb", "0", "test");
-    Board board("board", cfg, Board::Options{{}, false});
+    Board board("board", cfg, no_os());
     EXPECT_EQ(find(board, RegionId::kL2Sram)->size, 256u * 1024);
     ExecContext& ctx = board.cpu().create_context("probe", 1, ContextKind::kTask);
     run_at_time_zero([&] {
@@ -186,7 +192,7 @@ TEST(BoardAddressMap, CpuReachesPeripheralsThroughItsL2Controller) {
 
 TEST(BoardAddressMap, CachedSdramReadIsAnL2LineFillAtTheEmif) {
     Config cfg;  // l2.cache_kb = 64, l2.sdram_cacheable = true
-    Board board("board", cfg, Board::Options{{}, false});
+    Board board("board", cfg, no_os());
     ExecContext& ctx = board.cpu().create_context("probe", 1, ContextKind::kTask);
     board.sdram().data()[0x2000] = 0x77;
     run_at_time_zero([&] {

@@ -196,7 +196,19 @@ TEST(BoardCapture, StereoFieldsLandBitExactInTheSdramRingWithZeroOverruns) {
     cfg.set("run.frames", std::to_string(kFrames), "test");
     // Free-running cameras: each frame starts up to 20 us late (different seeds per camera).
     cfg.set("camera.jitter_us", "20", "test");
-    Board board("board", cfg);
+    // Background traffic, low priority: a 2 KiB SDRAM read every 200 us, away from the ring.
+    Board::Options options;
+    uint64_t traffic_bytes = 0;
+    for (uint64_t i = 0; i < 40 * kFrames * 5; ++i) {
+        TrafficRequest r;
+        r.time = sc_core::sc_time(200.0 * static_cast<double>(i), sc_core::SC_US);
+        r.bytes = 2048;
+        r.is_read = true;
+        r.offset = (16u << 20) + (i % 64) * 2048;
+        options.traffic.push_back(r);
+        traffic_bytes += r.bytes;
+    }
+    Board board("board", cfg, options);
     for (unsigned cam = 0; cam < 2; ++cam)
         board.set_frame_source(cam, [cam](uint64_t k) { return source_frame(k, cam == 1); });
 
@@ -269,11 +281,16 @@ TEST(BoardCapture, StereoFieldsLandBitExactInTheSdramRingWithZeroOverruns) {
     EXPECT_EQ(emif.stats(MasterKind::kEdma).bytes_written, captured_bytes);
     EXPECT_EQ(emif.stats(MasterKind::kEdma).bytes_read, 0u);
     EXPECT_EQ(emif.stats(MasterKind::kEdma).errors, 0u);
+    ASSERT_NE(board.traffic(), nullptr);
+    EXPECT_EQ(board.traffic()->stats().bytes, traffic_bytes);
+    EXPECT_EQ(emif.stats(MasterKind::kTraffic).bytes_read, traffic_bytes);
+    EXPECT_EQ(emif.stats(MasterKind::kTraffic).bytes_written, 0u);
+    EXPECT_GT(emif.stats(MasterKind::kTraffic).busy_cycles, 0u);
     uint64_t busy = 0;
     for (MasterKind m : {MasterKind::kCpu, MasterKind::kEdma, MasterKind::kL2Cache,
                          MasterKind::kTraffic, MasterKind::kQdma}) {
         busy += emif.stats(m).busy_cycles;
-        if (m != MasterKind::kEdma) {
+        if (m != MasterKind::kEdma && m != MasterKind::kTraffic) {
             EXPECT_EQ(emif.stats(m).bursts, 0u) << master_kind_name(m);
         }
     }
@@ -281,11 +298,14 @@ TEST(BoardCapture, StereoFieldsLandBitExactInTheSdramRingWithZeroOverruns) {
     EXPECT_LT(busy, emif.elapsed_cycles());
     EXPECT_NEAR(emif.utilization(), static_cast<double>(busy) / emif.elapsed_cycles(), 1e-12);
     std::printf(
-        "[ emif     ] %llu bursts, %llu B written by the EDMA, utilisation %.4f, mean "
-        "burst latency %.1f ECLK\n",
+        "[ emif     ] EDMA %llu bursts, %llu B written, mean burst latency %.1f ECLK; traffic "
+        "%llu bursts, %llu B read, mean latency %.1f ECLK; utilisation %.4f\n",
         static_cast<unsigned long long>(emif.stats(MasterKind::kEdma).bursts),
-        static_cast<unsigned long long>(captured_bytes), emif.utilization(),
-        emif.stats(MasterKind::kEdma).mean_latency_cycles());
+        static_cast<unsigned long long>(captured_bytes),
+        emif.stats(MasterKind::kEdma).mean_latency_cycles(),
+        static_cast<unsigned long long>(emif.stats(MasterKind::kTraffic).bursts),
+        static_cast<unsigned long long>(traffic_bytes),
+        emif.stats(MasterKind::kTraffic).mean_latency_cycles(), emif.utilization());
 
     // Every completion code reached the HWI: Y, Cb, Cr of each field of both ports.
     for (const auto& t : board.os().threads())
