@@ -13,6 +13,7 @@
 
 #include "models/board/address_map.h"
 #include "models/board/board.h"
+#include "models/board/capture_plan.h"
 #include "models/core/params.h"
 
 using namespace dm642;
@@ -230,4 +231,28 @@ TEST(BoardAddressMap, TheBoardPageListsEveryRegionAtItsBase) {
         });
         EXPECT_TRUE(listed) << head;
     }
+}
+
+TEST(BoardCapturePlan, OneLinePerEventRingsAndAThresholdThatSplitsAChromaLineIsRefused) {
+    Config cfg;
+    const CapturePlan plan = plan_capture(cfg);
+    ASSERT_EQ(plan.fifos.size(), 6u);
+    EXPECT_EQ(plan.param_writes.size(), 6u * (3 + 1));
+    for (const CaptureFifoPlan& f : plan.fifos) {
+        EXPECT_EQ(f.channel, kVpEdmaEvent[f.port][f.component]);
+        EXPECT_EQ(f.block_bytes, f.component == 0 ? 360u : 184u);
+        EXPECT_EQ(f.events_per_field, 288u);
+        ASSERT_EQ(f.buffers.size(), 3u);
+    }
+    // The channel entry starts as the ring's first entry, which links to the second.
+    const auto& [entry, value] = plan.param_writes[3];
+    EXPECT_EQ(entry, 16u);
+    EXPECT_EQ(value.link(), edma_link_to(kEdmaFirstLinkEntry + 1));
+    EXPECT_EQ(value.frmcnt(), 287u);
+    EXPECT_EQ(value.elecnt(), 90u);
+    EXPECT_TRUE(value.options().tcint);
+    EXPECT_FALSE(value.options().frame_sync);
+    // Two scaled Y lines per event: Cb/Cr blocks of 360 B do not divide a 288 x 184 B field.
+    cfg.set("vp.threshold_bytes", "720", "test");
+    EXPECT_THROW(plan_capture(cfg), std::invalid_argument);
 }

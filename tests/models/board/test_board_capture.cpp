@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <systemc>
 
+#include <algorithm>
 #include <array>
 #include <bitset>
 #include <chrono>
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include "models/board/board.h"
+#include "models/board/capture_plan.h"
 #include "models/core/params.h"
 #include "models/tvp5150/bt656.h"
 #include "models/tvp5150/pal_fit.h"
@@ -30,12 +32,6 @@ namespace {
 constexpr unsigned kLines = bt656::kFieldLines;  // 288 captured lines per field
 constexpr unsigned kRing = 3;                    // frame buffers per FIFO
 constexpr unsigned kComponents = 3;              // Y, Cb, Cr
-constexpr uint32_t kFifoReg[kComponents] = {vp::kYsrca, vp::kCbsrca, vp::kCrsrca};
-
-// Destination of buffer b of component c of port p: 256 KiB slots in SDRAM.
-uint32_t buffer_address(unsigned port, unsigned comp, unsigned b) {
-    return static_cast<uint32_t>(kSdramBase) + port * 0x400000u + comp * 0x100000u + b * 0x40000u;
-}
 
 const cv::Mat& tsukuba(bool right) {
     static const cv::Mat l =
@@ -94,65 +90,62 @@ void bus_write32(Board& board, uint64_t address, uint32_t value) {
     EXPECT_EQ(st, tlm::TLM_OK_RESPONSE) << std::hex << "0x" << address;
 }
 
-// The firmware's capture init, through the bus: VP0/VP1 capture registers (field 1, 1/2
-// scaling, one scaled line per event), then per FIFO a ring of kRing linked PaRAM entries
-// (fixed FIFO source, 2-D destination, array sync: one threshold block per event, TCINT with
-// TCC = channel), the channel entry a copy of the first, EER and CIER for the six channels.
-void program_capture(Board& board, const Config& cfg, std::array<uint32_t, kComponents>& pitch) {
-    const VideoPort::CaptureSetup setup = VideoPort::capture_setup(cfg);
+// The firmware's capture init (models/board/capture_plan.h), applied through the bus: VP0/VP1
+// capture registers (field 1, 1/2 scaling, one scaled line per event), then per FIFO a ring of
+// kRing linked PaRAM entries and the channel entry, then CIER and EER for the six channels.
+void program_capture(Board& board, const CapturePlan& plan,
+                     std::array<uint32_t, kComponents>& pitch) {
     for (unsigned p = 0; p < 2; ++p) {
         const uint64_t base = kVideoPortMap[p].reg_base;
-        bus_write32(board, base + vp::kVcathrld, setup.vcathrld);
-        bus_write32(board, base + vp::kVcaevtct, setup.vcaevtct);
-        bus_write32(board, base + vp::kVpie, setup.vpie);
-        bus_write32(board, base + vp::kVcactl, setup.vcactl);
+        bus_write32(board, base + vp::kVcathrld, plan.vp_setup.vcathrld);
+        bus_write32(board, base + vp::kVcaevtct, plan.vp_setup.vcaevtct);
+        bus_write32(board, base + vp::kVpie, plan.vp_setup.vpie);
+        bus_write32(board, base + vp::kVcactl, plan.vp_setup.vcactl);
     }
+    // The destination pitch is what the port moves per event (its FIFO threshold).
     for (unsigned c = 0; c < kComponents; ++c)
         pitch[c] = board.vport(0).fifo_threshold(static_cast<VpFifo>(c));
-    const unsigned priority = *edma_priority_from_name(cfg.get_string("edma.vp_priority"));
-    uint64_t channels = 0;
-    for (unsigned p = 0; p < 2; ++p) {
-        for (unsigned c = 0; c < kComponents; ++c) {
-            const unsigned ch = kVpEdmaEvent[p][c];
-            channels |= uint64_t{1} << ch;
-            EdmaOptions o;
-            o.priority = priority;
-            o.esize = EdmaElementSize::k32Bit;
-            o.sum = EdmaAddressMode::kFixed;
-            o.dst_2d = true;
-            o.dum = EdmaAddressMode::kIncrement;
-            o.frame_sync = false;  // array synchronised: one line (threshold block) per event
-            o.tcint = true;
-            o.tcc = ch;
-            o.link = true;
-            const unsigned first = kEdmaFirstLinkEntry + (p * kComponents + c) * kRing;
-            EdmaParam entries[kRing];
-            for (unsigned b = 0; b < kRing; ++b) {
-                EdmaParam& e = entries[b];
-                e.opt = encode_opt(o);
-                e.src = static_cast<uint32_t>(kVideoPortMap[p].fifo_base_a) + kFifoReg[c];
-                e.set_counts(kLines - 1, pitch[c] / 4);
-                e.dst = buffer_address(p, c, b);
-                e.set_indexes(static_cast<int32_t>(pitch[c]), 0);
-                e.set_reload(0, edma_link_to(first + (b + 1) % kRing));
-                tlm::tlm_response_status st = tlm::TLM_INCOMPLETE_RESPONSE;
-                board.debug_write(kEdmaParamBase + edma_entry_offset(first + b), &e, sizeof e, &st);
-                EXPECT_EQ(st, tlm::TLM_OK_RESPONSE);
-            }
-            board.debug_write(kEdmaParamBase + edma_entry_offset(ch), &entries[0],
-                              sizeof entries[0]);
-        }
+    for (const CaptureFifoPlan& f : plan.fifos)
+        EXPECT_EQ(f.block_bytes, pitch[f.component]);
+    for (const auto& [entry, value] : plan.param_writes) {
+        tlm::tlm_response_status st = tlm::TLM_INCOMPLETE_RESPONSE;
+        board.debug_write(kEdmaParamBase + edma_entry_offset(entry), &value, sizeof value, &st);
+        EXPECT_EQ(st, tlm::TLM_OK_RESPONSE) << "PaRAM entry " << entry;
     }
-    ASSERT_EQ(board.edma().param(kVpEdmaEvent[1][2]).dst, buffer_address(1, 2, 0));
+    const uint64_t channels = plan.channel_mask;
+    EXPECT_EQ(channels, (0x7ull << 16) | (0x7ull << 56));
     bus_write32(board, kEdmaParamBase + edma_reg::kCierl, static_cast<uint32_t>(channels));
     bus_write32(board, kEdmaParamBase + edma_reg::kCierh, static_cast<uint32_t>(channels >> 32));
     bus_write32(board, kEdmaParamBase + edma_reg::kEerl, static_cast<uint32_t>(channels));
     bus_write32(board, kEdmaParamBase + edma_reg::kEerh, static_cast<uint32_t>(channels >> 32));
 }
 
+CapturePlan stereo_plan(const Config& cfg) {
+    CaptureLayout layout;
+    layout.ports = 2;
+    layout.buffers = kRing;
+    CapturePlan plan = plan_capture(cfg, layout);
+    // Every buffer inside the 32 MiB SDRAM and disjoint from the others.
+    std::vector<std::pair<uint32_t, uint32_t>> spans;
+    for (const CaptureFifoPlan& f : plan.fifos) {
+        for (uint32_t b : f.buffers)
+            spans.emplace_back(b, b + f.field_bytes);
+    }
+    std::sort(spans.begin(), spans.end());
+    for (size_t i = 0; i < spans.size(); ++i) {
+        EXPECT_GE(spans[i].first, kSdramBase);
+        EXPECT_LE(spans[i].second, kSdramBase + (32u << 20));
+        if (i > 0) {
+            EXPECT_LE(spans[i - 1].second, spans[i].first);
+        }
+    }
+    return plan;
+}
+
 struct CaptureChecker {
-    explicit CaptureChecker(Board& b) : board(b) {}
+    CaptureChecker(Board& b, const CapturePlan& p) : board(b), plan(p) {}
     Board& board;
+    const CapturePlan& plan;
     std::array<uint32_t, kComponents> pitch{};
     std::array<std::array<uint64_t, kComponents>, 2> fields{};  // completed per FIFO
     std::array<std::array<uint64_t, kComponents>, 2> bad_bytes{};
@@ -177,7 +170,8 @@ struct CaptureChecker {
             cached_frame[p] = k;
         }
         const std::vector<uint8_t>& want = cached[p].data[c];
-        const uint8_t* got = board.sdram().data() + (buffer_address(p, c, k % kRing) - kSdramBase);
+        const uint32_t buffer = plan.fifos[p * kComponents + c].buffers[k % kRing];
+        const uint8_t* got = board.sdram().data() + (buffer - kSdramBase);
         uint64_t bad = 0;
         for (size_t i = 0; i < want.size(); ++i)
             bad += got[i] != want[i];
@@ -212,7 +206,8 @@ TEST(BoardCapture, StereoFieldsLandBitExactInTheSdramRingWithZeroOverruns) {
     for (unsigned cam = 0; cam < 2; ++cam)
         board.set_frame_source(cam, [cam](uint64_t k) { return source_frame(k, cam == 1); });
 
-    CaptureChecker checker(board);
+    const CapturePlan plan = stereo_plan(cfg);
+    CaptureChecker checker(board, plan);
     board.edma().add_tr_observer([&](const EdmaTrRecord& r) { checker.on_tr(r); });
 
     // EDMA_INT reaches INT8 with the reset MUXL; the HWI reads and clears CIPR through the
@@ -230,7 +225,7 @@ TEST(BoardCapture, StereoFieldsLandBitExactInTheSdramRingWithZeroOverruns) {
         c.consume(100);
     });
 
-    sc_core::sc_spawn([&] { program_capture(board, cfg, checker.pitch); }, "firmware_init");
+    sc_core::sc_spawn([&] { program_capture(board, plan, checker.pitch); }, "firmware_init");
 
     // The right camera starts 10 ms late; its last field 1 is complete ~30 ms into its slot.
     const sc_core::sc_time run_for = sc_core::sc_time(40.0 * kFrames + 20.0, sc_core::SC_MS);
@@ -328,7 +323,8 @@ TEST(BoardCapture, WithoutTheEdmaTheFirstOverrunComesWhenTheVportPageSays) {
     for (unsigned cam = 0; cam < 2; ++cam)
         board.set_frame_source(cam, [cam](uint64_t k) { return source_frame(k, cam == 1); });
     std::array<uint32_t, kComponents> pitch{};
-    sc_core::sc_spawn([&] { program_capture(board, cfg, pitch); }, "firmware_init");
+    const CapturePlan plan = stereo_plan(cfg);
+    sc_core::sc_spawn([&] { program_capture(board, plan, pitch); }, "firmware_init");
     sc_core::sc_start(sc_core::sc_time(15, sc_core::SC_MS));
 
     // docs/models/vport.md "First overrun with no drain": field 1 starts at L0 = 22 x 1728
