@@ -5,8 +5,10 @@ namespace dm642 {
 std::string input_error_text(const std::string& file, const std::string& field,
                              const std::string& what) {
     std::string text;
-    if (!file.empty()) text += file + ": ";
-    if (!field.empty()) text += field + ": ";
+    if (!file.empty())
+        text += file + ": ";
+    if (!field.empty())
+        text += field + ": ";
     text += what;
     return text;
 }

@@ -32,3 +32,8 @@ foreach(folder IN LISTS test_folders)
         add_subdirectory(${folder})
     endif()
 endforeach()
+
+# Repository hygiene: every C++ file is formatted, and docs/parameters.md matches the code.
+add_test(NAME style.clang_format COMMAND ${PROJECT_SOURCE_DIR}/tb/scripts/check-format.sh)
+add_test(NAME docs.parameters_page
+         COMMAND ${PROJECT_SOURCE_DIR}/tb/scripts/parameters-doc.sh $<TARGET_FILE:dm642tb> --check)

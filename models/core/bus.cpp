@@ -23,7 +23,8 @@ void Bus::map(uint64_t base, uint64_t size, unsigned target_index, std::string t
 
 const Bus::Mapping* Bus::decode(uint64_t address) const {
     for (const Mapping& m : map_) {
-        if (address >= m.base && address - m.base < m.size) return &m;
+        if (address >= m.base && address - m.base < m.size)
+            return &m;
     }
     return nullptr;
 }
@@ -60,7 +61,8 @@ unsigned int Bus::transport_dbg(int, tlm::tlm_generic_payload& tx) {
 bool Bus::get_direct_mem_ptr(int, tlm::tlm_generic_payload& tx, tlm::tlm_dmi& dmi) {
     const uint64_t address = tx.get_address();
     const Mapping* m = decode(address);
-    if (m == nullptr) return false;
+    if (m == nullptr)
+        return false;
     tx.set_address(address - m->base);
     const bool ok = out[m->target]->get_direct_mem_ptr(tx, dmi);
     tx.set_address(address);

@@ -30,7 +30,8 @@ uint64_t ClockDomain::cycle_at(const sc_core::sc_time& t) const {
 
 uint64_t ClockDomain::next_cycle_at_or_after(const sc_core::sc_time& t) const {
     uint64_t c = cycle_at(t);
-    if (time_of_cycle(c) < t) ++c;
+    if (time_of_cycle(c) < t)
+        ++c;
     return c;
 }
 
@@ -38,9 +39,13 @@ sc_core::sc_time ClockDomain::delay_for(const sc_core::sc_time& now, uint64_t cy
     return time_of_cycle(next_cycle_at_or_after(now) + cycles) - now;
 }
 
-uint64_t to_ps(const sc_core::sc_time& t) { return t.value(); }
+uint64_t to_ps(const sc_core::sc_time& t) {
+    return t.value();
+}
 
-sc_core::sc_time from_ps(uint64_t ps) { return sc_core::sc_time::from_value(ps); }
+sc_core::sc_time from_ps(uint64_t ps) {
+    return sc_core::sc_time::from_value(ps);
+}
 
 void check_time_resolution() {
     if (sc_core::sc_get_time_resolution() != sc_core::sc_time(1, sc_core::SC_PS)) {

@@ -29,7 +29,8 @@ public:
     unsigned event_id() const { return event_id_; }
     void pulse() {
         ++pulses_;
-        if (receiver_ != nullptr) receiver_->on_event(event_id_);
+        if (receiver_ != nullptr)
+            receiver_->on_event(event_id_);
     }
     uint64_t pulses() const { return pulses_; }
 

@@ -33,11 +33,16 @@ inline MasterKind master_of(const tlm::tlm_generic_payload& tx) {
 
 inline const char* master_kind_name(MasterKind kind) {
     switch (kind) {
-        case MasterKind::kCpu: return "cpu";
-        case MasterKind::kEdma: return "edma";
-        case MasterKind::kL2Cache: return "l2";
-        case MasterKind::kTraffic: return "traffic";
-        case MasterKind::kQdma: return "qdma";
+        case MasterKind::kCpu:
+            return "cpu";
+        case MasterKind::kEdma:
+            return "edma";
+        case MasterKind::kL2Cache:
+            return "l2";
+        case MasterKind::kTraffic:
+            return "traffic";
+        case MasterKind::kQdma:
+            return "qdma";
     }
     return "unknown";
 }

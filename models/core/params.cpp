@@ -17,7 +17,8 @@ namespace {
 
 size_t edit_distance(const std::string& a, const std::string& b) {
     std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
-    for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+    for (size_t j = 0; j <= b.size(); ++j)
+        prev[j] = j;
     for (size_t i = 1; i <= a.size(); ++i) {
         cur[0] = i;
         for (size_t j = 1; j <= b.size(); ++j) {
@@ -31,7 +32,8 @@ size_t edit_distance(const std::string& a, const std::string& b) {
 
 std::string trim(const std::string& s) {
     const auto first = s.find_first_not_of(" \t\r\n");
-    if (first == std::string::npos) return "";
+    if (first == std::string::npos)
+        return "";
     const auto last = s.find_last_not_of(" \t\r\n");
     return s.substr(first, last - first + 1);
 }
@@ -51,14 +53,15 @@ std::string describe_range(const ParamSpec& spec) {
         return text;
     }
     const char* kind = spec.type == ParamType::kInt ? "an integer" : "a number";
-    return std::string(kind) + " in [" + format_number(spec.min) + ", " +
-           format_number(spec.max) + "]" + (spec.unit.empty() ? "" : " " + spec.unit);
+    return std::string(kind) + " in [" + format_number(spec.min) + ", " + format_number(spec.max) +
+           "]" + (spec.unit.empty() ? "" : " " + spec.unit);
 }
 
 }  // namespace
 
 void ParamSchema::add(ParamSpec spec) {
-    if (index_.count(spec.name)) throw std::logic_error("duplicate parameter " + spec.name);
+    if (index_.count(spec.name))
+        throw std::logic_error("duplicate parameter " + spec.name);
     index_[spec.name] = specs_.size();
     specs_.push_back(std::move(spec));
 }
@@ -94,9 +97,8 @@ Config::Config(const ParamSchema& schema) : schema_(schema) {
 const ParamSpec& Config::spec_or_throw(const std::string& name, const std::string& origin) const {
     const ParamSpec* spec = schema_.find(name);
     if (spec == nullptr) {
-        throw InputError(input_error_text(origin, name,
-                                          "unknown parameter; did you mean '" +
-                                              schema_.nearest(name) + "'?"));
+        throw InputError(input_error_text(
+            origin, name, "unknown parameter; did you mean '" + schema_.nearest(name) + "'?"));
     }
     return *spec;
 }
@@ -110,8 +112,10 @@ ParamValue Config::parse(const ParamSpec& spec, const std::string& raw,
     };
     switch (spec.type) {
         case ParamType::kBool: {
-            if (text == "true" || text == "1" || text == "yes" || text == "on") return true;
-            if (text == "false" || text == "0" || text == "no" || text == "off") return false;
+            if (text == "true" || text == "1" || text == "yes" || text == "on")
+                return true;
+            if (text == "false" || text == "0" || text == "no" || text == "off")
+                return false;
             return fail("true or false");
         }
         case ParamType::kChoice: {
@@ -121,11 +125,13 @@ ParamValue Config::parse(const ParamSpec& spec, const std::string& raw,
             return text;
         }
         case ParamType::kInt: {
-            if (text.empty()) return fail(describe_range(spec));
+            if (text.empty())
+                return fail(describe_range(spec));
             char* end = nullptr;
             errno = 0;
             const long long v = std::strtoll(text.c_str(), &end, 0);
-            if (errno != 0 || end == text.c_str() || *end != '\0') return fail(describe_range(spec));
+            if (errno != 0 || end == text.c_str() || *end != '\0')
+                return fail(describe_range(spec));
             if (!spec.choices.empty()) {
                 if (std::find(spec.choices.begin(), spec.choices.end(), std::to_string(v)) ==
                     spec.choices.end()) {
@@ -137,7 +143,8 @@ ParamValue Config::parse(const ParamSpec& spec, const std::string& raw,
             return static_cast<int64_t>(v);
         }
         case ParamType::kDouble: {
-            if (text.empty()) return fail(describe_range(spec));
+            if (text.empty())
+                return fail(describe_range(spec));
             char* end = nullptr;
             errno = 0;
             const double v = std::strtod(text.c_str(), &end);
@@ -169,7 +176,8 @@ void Config::load_yaml(const YAML::Node& node, const std::string& where,
                        const std::string& prefix) {
     auto location = [&](const YAML::Node& n) {
         const YAML::Mark mark = n.Mark();
-        if (mark.line < 0) return where;
+        if (mark.line < 0)
+            return where;
         return where + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
     };
     if (!node.IsMap()) {
@@ -193,34 +201,42 @@ void Config::load_yaml(const YAML::Node& node, const std::string& where,
 
 const ParamValue& Config::value(const std::string& name) const {
     auto it = values_.find(name);
-    if (it == values_.end()) throw std::logic_error("parameter not declared: " + name);
+    if (it == values_.end())
+        throw std::logic_error("parameter not declared: " + name);
     return it->second;
 }
 
 int64_t Config::get_int(const std::string& name) const {
     const ParamValue& v = value(name);
-    if (auto p = std::get_if<int64_t>(&v)) return *p;
+    if (auto p = std::get_if<int64_t>(&v))
+        return *p;
     throw std::logic_error("parameter is not an integer: " + name);
 }
 
 double Config::get_double(const std::string& name) const {
     const ParamValue& v = value(name);
-    if (auto p = std::get_if<double>(&v)) return *p;
-    if (auto p = std::get_if<int64_t>(&v)) return static_cast<double>(*p);
+    if (auto p = std::get_if<double>(&v))
+        return *p;
+    if (auto p = std::get_if<int64_t>(&v))
+        return static_cast<double>(*p);
     throw std::logic_error("parameter is not a number: " + name);
 }
 
 bool Config::get_bool(const std::string& name) const {
     const ParamValue& v = value(name);
-    if (auto p = std::get_if<bool>(&v)) return *p;
+    if (auto p = std::get_if<bool>(&v))
+        return *p;
     throw std::logic_error("parameter is not a boolean: " + name);
 }
 
 std::string Config::get_string(const std::string& name) const {
     const ParamValue& v = value(name);
-    if (auto p = std::get_if<std::string>(&v)) return *p;
-    if (auto p = std::get_if<int64_t>(&v)) return std::to_string(*p);
-    if (auto p = std::get_if<bool>(&v)) return *p ? "true" : "false";
+    if (auto p = std::get_if<std::string>(&v))
+        return *p;
+    if (auto p = std::get_if<int64_t>(&v))
+        return std::to_string(*p);
+    if (auto p = std::get_if<bool>(&v))
+        return *p ? "true" : "false";
     return format_number(std::get<double>(v));
 }
 

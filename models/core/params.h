@@ -21,11 +21,11 @@ namespace dm642 {
 enum class ParamType { kInt, kDouble, kBool, kChoice };
 
 struct ParamSpec {
-    std::string name;         // dotted, e.g. "emif.clock_mhz"
+    std::string name;  // dotted, e.g. "emif.clock_mhz"
     ParamType type;
     std::string default_value;  // in the same text form a user would write
-    std::string unit;         // "MHz", "cycles", "bytes", "" for none
-    double min = 0;           // inclusive bounds for numbers (ignored for bool/choice)
+    std::string unit;           // "MHz", "cycles", "bytes", "" for none
+    double min = 0;             // inclusive bounds for numbers (ignored for bool/choice)
     double max = 0;
     std::vector<std::string> choices;  // allowed values for kChoice (and for ints listed here)
     std::string description;
@@ -56,7 +56,8 @@ public:
 
     // Flattens nested maps into dotted names. `where` names the file for error messages.
     // Throws InputError naming file:line:column and the field.
-    void load_yaml(const YAML::Node& node, const std::string& where, const std::string& prefix = "");
+    void load_yaml(const YAML::Node& node, const std::string& where,
+                   const std::string& prefix = "");
     // "name=value"; `origin` is "--set" or a file name, for messages.
     void set_assignment(const std::string& assignment, const std::string& origin = "--set");
     void set(const std::string& name, const std::string& value, const std::string& origin);
@@ -73,7 +74,8 @@ public:
 
 private:
     const ParamSpec& spec_or_throw(const std::string& name, const std::string& origin) const;
-    ParamValue parse(const ParamSpec& spec, const std::string& text, const std::string& origin) const;
+    ParamValue parse(const ParamSpec& spec, const std::string& text,
+                     const std::string& origin) const;
     const ParamValue& value(const std::string& name) const;
 
     const ParamSchema& schema_;

@@ -36,16 +36,20 @@ Register* Peripheral::find_register(uint32_t offset) {
 
 Register* Peripheral::find_register(const std::string& reg_name) {
     for (auto& [offset, reg] : registers_) {
-        if (reg->name() == reg_name) return reg;
+        if (reg->name() == reg_name)
+            return reg;
     }
     return nullptr;
 }
 
 void Peripheral::reset_registers() {
-    for (auto& [offset, reg] : registers_) reg->reset();
+    for (auto& [offset, reg] : registers_)
+        reg->reset();
 }
 
-bool Peripheral::window_access(tlm::tlm_generic_payload&, uint64_t, bool) { return false; }
+bool Peripheral::window_access(tlm::tlm_generic_payload&, uint64_t, bool) {
+    return false;
+}
 
 uint32_t Peripheral::access_latency_cycles(bool is_read, uint64_t) const {
     return is_read ? read_latency_cycles_ : write_latency_cycles_;
@@ -59,7 +63,8 @@ void Peripheral::access(tlm::tlm_generic_payload& tx, bool debug) {
         tx.set_response_status(tlm::TLM_ADDRESS_ERROR_RESPONSE);
         return;
     }
-    if (window_access(tx, offset, debug)) return;
+    if (window_access(tx, offset, debug))
+        return;
 
     if (tx.get_command() != tlm::TLM_READ_COMMAND && tx.get_command() != tlm::TLM_WRITE_COMMAND) {
         ++stats_.command_errors;
@@ -91,7 +96,8 @@ void Peripheral::access(tlm::tlm_generic_payload& tx, bool debug) {
         // A debug read must not trigger read side effects (clear-on-read and the like).
         const uint32_t value = debug ? reg->value() : reg->bus_read();
         std::memcpy(tx.get_data_ptr(), &value, 4);
-        if (!debug) ++stats_.reads;
+        if (!debug)
+            ++stats_.reads;
     } else {
         if (!reg->writable()) {
             ++stats_.command_errors;
@@ -101,7 +107,8 @@ void Peripheral::access(tlm::tlm_generic_payload& tx, bool debug) {
         uint32_t value = 0;
         std::memcpy(&value, tx.get_data_ptr(), 4);
         reg->bus_write(value);
-        if (!debug) ++stats_.writes;
+        if (!debug)
+            ++stats_.writes;
     }
     tx.set_response_status(tlm::TLM_OK_RESPONSE);
 }

@@ -3,9 +3,9 @@
 // error responses (never asserts), so a firmware bug shows up as a testable response status.
 #pragma once
 
+#include <tlm_utils/simple_target_socket.h>
 #include <systemc>
 #include <tlm>
-#include <tlm_utils/simple_target_socket.h>
 
 #include <cstdint>
 #include <map>

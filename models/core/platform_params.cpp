@@ -58,8 +58,8 @@ ParamSchema build_schema() {
               "dm642-facts.md 3 (S16 TRC field 5; field+1 convention is an assumption)"));
     s.add(num("sdram.refresh_us", T::kDouble, "15.6", "us", 0.5, 1000,
               "auto-refresh interval (SDTIM.PERIOD / ECLK)", "dm642-facts.md 3 (S16, derived)"));
-    s.add(choice("sdram.refresh_enabled", T::kBool, "true", "", {},
-                 "auto-refresh on (SDCTL.RFEN)", "dm642-facts.md 3 (S6 RFEN, S16 RFEN=1)"));
+    s.add(choice("sdram.refresh_enabled", T::kBool, "true", "", {}, "auto-refresh on (SDCTL.RFEN)",
+                 "dm642-facts.md 3 (S6 RFEN, S16 RFEN=1)"));
     s.add(num("emif.burst_bytes", T::kInt, "128", "bytes", 8, 4096,
               "largest SDRAM burst served as one unit (b_transport accesses are split)",
               "assumption: EDMA TC burst size not found; 128 = one L2 line"));
@@ -141,8 +141,7 @@ ParamSchema build_schema() {
               "idle cycles the transfer controller adds after every burst",
               "assumption: not found; 0 = next burst address generation fully pipelined"));
     // --- Algorithm (paper 4.1)
-    s.add(num("algo.window", T::kInt, "15", "pixels", 3, 63, "SAD window side (odd)",
-              "paper 4.1"));
+    s.add(num("algo.window", T::kInt, "15", "pixels", 3, 63, "SAD window side (odd)", "paper 4.1"));
     s.add(num("algo.min_disparity", T::kInt, "0", "pixels", 0, 1024, "smallest disparity searched",
               "paper 4.1"));
     s.add(num("algo.max_disparity", T::kInt, "48", "pixels", 0, 1024, "largest disparity searched",
@@ -163,8 +162,8 @@ ParamSchema build_schema() {
               "assumption: pipeline refill + ~20 register saves on 2 .D units"));
     s.add(num("dspbios.hwi_exit_cycles", T::kInt, "50", "CPU cycles", 0, 100000,
               "HWI dispatcher epilogue + B IRP", "assumption: register restores + branch"));
-    s.add(num("dspbios.swi_post_cycles", T::kInt, "40", "CPU cycles", 0, 100000,
-              "SWI_post call", "assumption: queue insert with interrupts off"));
+    s.add(num("dspbios.swi_post_cycles", T::kInt, "40", "CPU cycles", 0, 100000, "SWI_post call",
+              "assumption: queue insert with interrupts off"));
     s.add(num("dspbios.swi_run_cycles", T::kInt, "90", "CPU cycles", 0, 100000,
               "SWI scheduler dispatch + return per SWI run",
               "assumption: partial register save on the system stack"));

@@ -11,7 +11,9 @@ Register::Register(std::string name, uint32_t offset, uint32_t reset_value, Acce
       write_mask_(write_mask),
       value_(reset_value) {}
 
-uint32_t Register::bus_read() { return read_hook_ ? read_hook_(value_) : value_; }
+uint32_t Register::bus_read() {
+    return read_hook_ ? read_hook_(value_) : value_;
+}
 
 void Register::bus_write(uint32_t value) {
     const uint32_t merged = (value_ & ~write_mask_) | (value & write_mask_);

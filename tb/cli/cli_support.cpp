@@ -4,6 +4,8 @@
 
 namespace dm642::cli {
 
-void print_error(const std::string& message) { std::cerr << "dm642tb: " << message << "\n"; }
+void print_error(const std::string& message) {
+    std::cerr << "dm642tb: " << message << "\n";
+}
 
 }  // namespace dm642::cli

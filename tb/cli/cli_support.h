@@ -10,9 +10,10 @@
 namespace dm642::cli {
 
 enum ExitCode : int {
-    kExitPass = 0,           // ran, every check passed
-    kExitCheckFailed = 1,    // ran, a check failed (budget, overrun, drop, race, accuracy, regression)
-    kExitBadInput = 2,       // usage, file, format or value error
+    kExitPass = 0,  // ran, every check passed
+    kExitCheckFailed =
+        1,              // ran, a check failed (budget, overrun, drop, race, accuracy, regression)
+    kExitBadInput = 2,  // usage, file, format or value error
     kExitInternalError = 3,  // a bug of ours
 };
 

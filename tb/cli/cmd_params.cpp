@@ -10,16 +10,19 @@ namespace dm642::cli {
 namespace {
 
 std::string range_text(const ParamSpec& spec) {
-    if (spec.type == ParamType::kBool) return "true, false";
+    if (spec.type == ParamType::kBool)
+        return "true, false";
     if (!spec.choices.empty()) {
         std::string text;
-        for (const auto& c : spec.choices) text += (text.empty() ? "" : ", ") + c;
+        for (const auto& c : spec.choices)
+            text += (text.empty() ? "" : ", ") + c;
         return text;
     }
     auto fmt = [](double v) {
         std::string t = std::to_string(v);
         t.erase(t.find_last_not_of('0') + 1);
-        if (!t.empty() && t.back() == '.') t.pop_back();
+        if (!t.empty() && t.back() == '.')
+            t.pop_back();
         return t;
     };
     return fmt(spec.min) + " .. " + fmt(spec.max);
@@ -37,9 +40,9 @@ Command add_params_command(CLI::App& app) {
                     std::cout << "| name | default | unit | range | description | source |\n"
                               << "|---|---|---|---|---|---|\n";
                     for (const ParamSpec& s : schema.specs()) {
-                        std::cout << "| `" << s.name << "` | " << s.default_value << " | "
-                                  << s.unit << " | " << range_text(s) << " | " << s.description
-                                  << " | " << s.source << " |\n";
+                        std::cout << "| `" << s.name << "` | " << s.default_value << " | " << s.unit
+                                  << " | " << range_text(s) << " | " << s.description << " | "
+                                  << s.source << " |\n";
                     }
                 } else {
                     for (const ParamSpec& s : schema.specs()) {

@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
     }
     try {
         for (Command& command : commands) {
-            if (command.app->parsed()) return command.run();
+            if (command.app->parsed())
+                return command.run();
         }
         print_error("no subcommand given (see dm642tb --help)");
         return kExitBadInput;

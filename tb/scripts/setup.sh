@@ -7,7 +7,7 @@ packages=(
     build-essential cmake ninja-build pkg-config
     libsystemc-dev libopencv-dev libgtest-dev libgmock-dev libbenchmark-dev
     libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
-    gnuplot-nox clang-14 libclang-rt-14-dev
+    gnuplot-nox clang-14 libclang-rt-14-dev clang-format
 )
 
 missing=()

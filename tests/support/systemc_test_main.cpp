@@ -20,7 +20,9 @@ void report_to_gtest(const sc_core::sc_report& report, const sc_core::sc_actions
 
 }  // namespace
 
-int sc_main(int, char**) { return RUN_ALL_TESTS(); }
+int sc_main(int, char**) {
+    return RUN_ALL_TESTS();
+}
 
 int main(int argc, char** argv) {
     ::testing::InitGoogleTest(&argc, argv);

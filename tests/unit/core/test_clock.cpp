@@ -3,8 +3,8 @@
 #include "models/core/clock.h"
 
 using dm642::ClockDomain;
-using sc_core::sc_time;
 using sc_core::SC_PS;
+using sc_core::sc_time;
 
 TEST(ClockDomain, CycleTimesComeFromAbsoluteCountsSoTheyDoNotDrift) {
     const ClockDomain cpu("cpu", 600'000'000);
@@ -14,7 +14,8 @@ TEST(ClockDomain, CycleTimesComeFromAbsoluteCountsSoTheyDoNotDrift) {
     EXPECT_EQ(cpu.time_of_cycle(1'000'000), sc_time(1'666'666'667, SC_PS));
     // Summing per-cycle delays the way a careless model would drifts; ours does not.
     sc_time accumulated = sc_core::SC_ZERO_TIME;
-    for (int i = 0; i < 1'000'000; ++i) accumulated += cpu.delay_for(accumulated, 1);
+    for (int i = 0; i < 1'000'000; ++i)
+        accumulated += cpu.delay_for(accumulated, 1);
     EXPECT_EQ(accumulated, cpu.time_of_cycle(1'000'000));
 }
 

@@ -68,8 +68,7 @@ TEST(Params, OutOfRangeAndWrongTypeAreRejected) {
               std::string::npos);
     EXPECT_NE(error_of([&] { c.set_assignment("vp.scale_half=maybe"); }), "");
     EXPECT_NE(error_of([&] { c.set_assignment("edma.vp_priority=fast"); }), "");
-    EXPECT_NE(error_of([&] { c.set_assignment("novalue"); }).find("NAME=VALUE"),
-              std::string::npos);
+    EXPECT_NE(error_of([&] { c.set_assignment("novalue"); }).find("NAME=VALUE"), std::string::npos);
 }
 
 TEST(Params, YamlIsFlattenedAndErrorsNameLineAndColumn) {
