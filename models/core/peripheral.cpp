@@ -1,5 +1,7 @@
 #include "models/core/peripheral.h"
 
+#include "models/core/payload.h"
+
 #include <cstring>
 #include <stdexcept>
 
@@ -126,22 +128,14 @@ unsigned int Peripheral::transport_dbg(tlm::tlm_generic_payload& tx) {
 
 tlm::tlm_response_status Peripheral::debug_read32(uint32_t offset, uint32_t& value) {
     tlm::tlm_generic_payload tx;
-    tx.set_command(tlm::TLM_READ_COMMAND);
-    tx.set_address(offset);
-    tx.set_data_ptr(reinterpret_cast<unsigned char*>(&value));
-    tx.set_data_length(4);
-    tx.set_streaming_width(4);
+    prepare_payload(tx, tlm::TLM_READ_COMMAND, offset, &value, 4);
     access(tx, true);
     return tx.get_response_status();
 }
 
 tlm::tlm_response_status Peripheral::debug_write32(uint32_t offset, uint32_t value) {
     tlm::tlm_generic_payload tx;
-    tx.set_command(tlm::TLM_WRITE_COMMAND);
-    tx.set_address(offset);
-    tx.set_data_ptr(reinterpret_cast<unsigned char*>(&value));
-    tx.set_data_length(4);
-    tx.set_streaming_width(4);
+    prepare_payload(tx, tlm::TLM_WRITE_COMMAND, offset, &value, 4);
     access(tx, true);
     return tx.get_response_status();
 }

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "tests/support/register_access.h"
+
 #include "models/core/peripheral.h"
 
 namespace {
@@ -23,19 +25,7 @@ public:
     }
 };
 
-struct Access {
-    tlm::tlm_generic_payload tx;
-    uint32_t data = 0;
-    sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
-    Access(tlm::tlm_command cmd, uint64_t address, unsigned length = 4) {
-        tx.set_command(cmd);
-        tx.set_address(address);
-        tx.set_data_ptr(reinterpret_cast<unsigned char*>(&data));
-        tx.set_data_length(length);
-        tx.set_streaming_width(length);
-        tx.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-    }
-};
+using Access = dm642::testing::RegisterAccess;
 
 }  // namespace
 

@@ -8,18 +8,10 @@
 #include "models/core/params.h"
 #include "models/emif/emif.h"
 
+#include "models/core/payload.h"
+
 namespace dm642 {
 namespace {
-
-void setup(tlm::tlm_generic_payload& tx, tlm::tlm_command cmd, uint64_t addr, uint8_t* data,
-           unsigned len) {
-    tx.set_command(cmd);
-    tx.set_address(addr);
-    tx.set_data_ptr(data);
-    tx.set_data_length(len);
-    tx.set_streaming_width(len);
-    tx.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-}
 
 EmifConfig default_config() {
     return EmifConfig::from(Config{});
@@ -65,20 +57,20 @@ TEST(EmifRegisters, BadRegisterAccessesGetTlmErrors) {
     uint8_t half[2] = {};
     sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
     tlm::tlm_generic_payload unmapped;
-    setup(unmapped, tlm::TLM_READ_COMMAND, 0x0C, reinterpret_cast<uint8_t*>(&word), 4);
+    prepare_payload(unmapped, tlm::TLM_READ_COMMAND, 0x0C, reinterpret_cast<uint8_t*>(&word), 4);
     emif.registers().transport(unmapped, delay);
     EXPECT_EQ(unmapped.get_response_status(), tlm::TLM_ADDRESS_ERROR_RESPONSE);
     tlm::tlm_generic_payload outside;
-    setup(outside, tlm::TLM_READ_COMMAND, kEmifRegisterWindow, reinterpret_cast<uint8_t*>(&word),
-          4);
+    prepare_payload(outside, tlm::TLM_READ_COMMAND, kEmifRegisterWindow,
+                    reinterpret_cast<uint8_t*>(&word), 4);
     emif.registers().transport(outside, delay);
     EXPECT_EQ(outside.get_response_status(), tlm::TLM_ADDRESS_ERROR_RESPONSE);
     tlm::tlm_generic_payload narrow;
-    setup(narrow, tlm::TLM_READ_COMMAND, 0x18, half, 2);
+    prepare_payload(narrow, tlm::TLM_READ_COMMAND, 0x18, half, 2);
     emif.registers().transport(narrow, delay);
     EXPECT_EQ(narrow.get_response_status(), tlm::TLM_BURST_ERROR_RESPONSE);
     tlm::tlm_generic_payload ignore;
-    setup(ignore, tlm::TLM_IGNORE_COMMAND, 0x18, reinterpret_cast<uint8_t*>(&word), 4);
+    prepare_payload(ignore, tlm::TLM_IGNORE_COMMAND, 0x18, reinterpret_cast<uint8_t*>(&word), 4);
     emif.registers().transport(ignore, delay);
     EXPECT_EQ(ignore.get_response_status(), tlm::TLM_COMMAND_ERROR_RESPONSE);
 }
@@ -90,7 +82,7 @@ TEST(EmifData, ReadWriteTimelineAndStatistics) {
         out[i] = static_cast<uint8_t>(255 - i);
     sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
     tlm::tlm_generic_payload w;
-    setup(w, tlm::TLM_WRITE_COMMAND, 0x1000, out.data(), 128);
+    prepare_payload(w, tlm::TLM_WRITE_COMMAND, 0x1000, out.data(), 128);
     emif.transport(w, delay);
     ASSERT_TRUE(w.is_response_ok());
     // Idle bank write: tRCD 2 + 16 beats = 18 ECLK cycles.
@@ -99,7 +91,7 @@ TEST(EmifData, ReadWriteTimelineAndStatistics) {
     // and is a row hit read: CL 3 + 16 beats -> ends at 37.
     sc_core::sc_time delay2 = sc_core::SC_ZERO_TIME;
     tlm::tlm_generic_payload r;
-    setup(r, tlm::TLM_READ_COMMAND, 0x1000, in.data(), 128);
+    prepare_payload(r, tlm::TLM_READ_COMMAND, 0x1000, in.data(), 128);
     MasterIdExtension id;
     id.kind = MasterKind::kL2Cache;
     r.set_extension(&id);
@@ -127,7 +119,7 @@ TEST(EmifData, LongAccessIsSplitIntoBursts) {
     std::vector<uint8_t> buf(512);
     sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
     tlm::tlm_generic_payload r;
-    setup(r, tlm::TLM_READ_COMMAND, 0, buf.data(), 512);
+    prepare_payload(r, tlm::TLM_READ_COMMAND, 0, buf.data(), 512);
     emif.transport(r, delay);
     ASSERT_TRUE(r.is_response_ok());
     // 4 bursts of 128 B in one row: (2 + 3 + 16) + 3 x (3 + 16) = 78 cycles.
@@ -140,11 +132,11 @@ TEST(EmifData, BadDataAccessesGetTlmErrorsAndNoTime) {
     uint8_t buf[16] = {};
     sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
     tlm::tlm_generic_payload outside;
-    setup(outside, tlm::TLM_READ_COMMAND, (32u << 20) - 8, buf, 16);
+    prepare_payload(outside, tlm::TLM_READ_COMMAND, (32u << 20) - 8, buf, 16);
     emif.transport(outside, delay);
     EXPECT_EQ(outside.get_response_status(), tlm::TLM_ADDRESS_ERROR_RESPONSE);
     tlm::tlm_generic_payload streaming;
-    setup(streaming, tlm::TLM_WRITE_COMMAND, 0, buf, 16);
+    prepare_payload(streaming, tlm::TLM_WRITE_COMMAND, 0, buf, 16);
     streaming.set_streaming_width(8);
     emif.transport(streaming, delay);
     EXPECT_EQ(streaming.get_response_status(), tlm::TLM_BURST_ERROR_RESPONSE);

@@ -6,18 +6,10 @@
 
 #include "models/core/memory.h"
 
+#include "models/core/payload.h"
+
 namespace dm642 {
 namespace {
-
-void setup(tlm::tlm_generic_payload& tx, tlm::tlm_command cmd, uint64_t addr, uint8_t* data,
-           unsigned len) {
-    tx.set_command(cmd);
-    tx.set_address(addr);
-    tx.set_data_ptr(data);
-    tx.set_data_length(len);
-    tx.set_streaming_width(len);
-    tx.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-}
 
 TEST(GenericMemory, WriteThenReadRoundTripsAndAnnotatesLatency) {
     const ClockDomain clk("clk", 100'000'000);  // 10 ns cycles
@@ -27,13 +19,13 @@ TEST(GenericMemory, WriteThenReadRoundTripsAndAnnotatesLatency) {
         out[i] = static_cast<uint8_t>(i * 7 + 1);
     sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
     tlm::tlm_generic_payload w;
-    setup(w, tlm::TLM_WRITE_COMMAND, 100, out.data(), 64);
+    prepare_payload(w, tlm::TLM_WRITE_COMMAND, 100, out.data(), 64);
     mem.transport(w, delay);
     ASSERT_TRUE(w.is_response_ok());
     // write: 2 latency + 64/8 data cycles = 10 cycles = 100 ns
     EXPECT_EQ(delay, sc_core::sc_time(100, sc_core::SC_NS));
     tlm::tlm_generic_payload r;
-    setup(r, tlm::TLM_READ_COMMAND, 100, in.data(), 64);
+    prepare_payload(r, tlm::TLM_READ_COMMAND, 100, in.data(), 64);
     delay = sc_core::SC_ZERO_TIME;
     mem.transport(r, delay);
     ASSERT_TRUE(r.is_response_ok());
@@ -49,12 +41,12 @@ TEST(GenericMemory, OutOfRangeIsAnAddressErrorAndCostsNothing) {
     uint8_t buf[16] = {};
     sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
     tlm::tlm_generic_payload tx;
-    setup(tx, tlm::TLM_READ_COMMAND, 250, buf, 16);
+    prepare_payload(tx, tlm::TLM_READ_COMMAND, 250, buf, 16);
     mem.transport(tx, delay);
     EXPECT_EQ(tx.get_response_status(), tlm::TLM_ADDRESS_ERROR_RESPONSE);
     EXPECT_EQ(delay, sc_core::SC_ZERO_TIME);
     tlm::tlm_generic_payload tx2;
-    setup(tx2, tlm::TLM_READ_COMMAND, 1ull << 40, buf, 1);
+    prepare_payload(tx2, tlm::TLM_READ_COMMAND, 1ull << 40, buf, 1);
     mem.transport(tx2, delay);
     EXPECT_EQ(tx2.get_response_status(), tlm::TLM_ADDRESS_ERROR_RESPONSE);
     EXPECT_EQ(mem.stats().errors, 2u);
@@ -66,7 +58,7 @@ TEST(GenericMemory, StreamingWidthShorterThanLengthIsABurstError) {
     uint8_t buf[16] = {};
     sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
     tlm::tlm_generic_payload tx;
-    setup(tx, tlm::TLM_WRITE_COMMAND, 0, buf, 16);
+    prepare_payload(tx, tlm::TLM_WRITE_COMMAND, 0, buf, 16);
     tx.set_streaming_width(4);
     mem.transport(tx, delay);
     EXPECT_EQ(tx.get_response_status(), tlm::TLM_BURST_ERROR_RESPONSE);
@@ -81,7 +73,7 @@ TEST(GenericMemory, ByteEnablesMaskTheWrite) {
     uint8_t be[2] = {TLM_BYTE_ENABLED, TLM_BYTE_DISABLED};
     sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
     tlm::tlm_generic_payload tx;
-    setup(tx, tlm::TLM_WRITE_COMMAND, 0, data, 4);
+    prepare_payload(tx, tlm::TLM_WRITE_COMMAND, 0, data, 4);
     tx.set_byte_enable_ptr(be);
     tx.set_byte_enable_length(2);
     mem.transport(tx, delay);
@@ -99,14 +91,14 @@ TEST(GenericMemory, DebugAccessLeavesStatisticsAlone) {
     Memory mem("mem", 64, clk);
     uint8_t buf[8] = {5, 6, 7, 8, 9, 10, 11, 12};
     tlm::tlm_generic_payload tx;
-    setup(tx, tlm::TLM_WRITE_COMMAND, 8, buf, 8);
+    prepare_payload(tx, tlm::TLM_WRITE_COMMAND, 8, buf, 8);
     EXPECT_EQ(mem.transport_dbg(tx), 8u);
     EXPECT_EQ(mem.stats().writes, 0u);
     uint8_t got = 0;
     ASSERT_TRUE(mem.read(10, &got, 1));
     EXPECT_EQ(got, 7);
     tlm::tlm_generic_payload bad;
-    setup(bad, tlm::TLM_READ_COMMAND, 60, buf, 8);
+    prepare_payload(bad, tlm::TLM_READ_COMMAND, 60, buf, 8);
     EXPECT_EQ(mem.transport_dbg(bad), 0u);
 }
 
@@ -133,7 +125,7 @@ TEST(GenericMemory, IgnoreCommandIsAcceptedOtherCommandsChecked) {
     uint8_t buf[4] = {};
     sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
     tlm::tlm_generic_payload tx;
-    setup(tx, tlm::TLM_IGNORE_COMMAND, 0, buf, 4);
+    prepare_payload(tx, tlm::TLM_IGNORE_COMMAND, 0, buf, 4);
     mem.transport(tx, delay);
     EXPECT_TRUE(tx.is_response_ok());
     EXPECT_THROW(Memory("zero", 0, clk), std::invalid_argument);
