@@ -2,7 +2,9 @@
 // estimate (itself checked against the tag replay in tests/unit/memory); times are bounded
 // by the timing formula of docs/models/cache.md computed from the parameters.
 #include <gtest/gtest.h>
+
 #include <tlm_utils/simple_initiator_socket.h>
+#include "tests/support/thread_runner.h"
 
 #include <functional>
 #include <vector>
@@ -49,18 +51,7 @@ private:
     }
 };
 
-class Runner : public sc_core::sc_module {
-public:
-    SC_HAS_PROCESS(Runner);
-    Runner(sc_core::sc_module_name name, std::function<void()> body)
-        : sc_core::sc_module(name), body_(std::move(body)) {
-        SC_THREAD(run);
-    }
-
-private:
-    void run() { body_(); }
-    std::function<void()> body_;
-};
+using Runner = dm642::testing::ThreadRunner;
 
 struct Bench {
     Config config;

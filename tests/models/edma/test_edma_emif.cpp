@@ -4,6 +4,8 @@
 // Two processes (with and without refresh) so the refresh-free case can be checked exactly.
 #include <gtest/gtest.h>
 
+#include "tests/support/emif_formula.h"
+
 #include <tlm_utils/simple_initiator_socket.h>
 #include <systemc>
 
@@ -22,26 +24,8 @@ namespace {
 constexpr uint64_t kMiB = 1 << 20;
 constexpr uint64_t kDst = 0x00000000;  // on-chip memory at the L2 base
 
-// EMIF cycles of a sequential read of `bytes` in `burst`-byte bursts from offset 0, bus idle,
-// no refresh: each burst CL + burst/width beats; one activation per row, tRCD for the first row
-// of each bank, tRP + tRCD afterwards (docs/models/emif.md).
-uint64_t emif_read_formula(const EmifConfig& c, uint64_t bytes, uint32_t burst) {
-    const uint64_t bursts = bytes / burst;
-    const uint64_t beats = burst / c.geometry.bus_bytes;
-    const uint64_t rows = bytes / c.geometry.row_bytes();
-    const uint64_t first_rows = std::min<uint64_t>(rows, c.geometry.banks);
-    return bursts * (c.timing.cas_latency + beats) + first_rows * c.timing.trcd +
-           (rows - first_rows) * (c.timing.trp + c.timing.trcd);
-}
-
-// One refresh's cost to a sequential stream, docs/models/emif.md "Timing formula":
-// c = tRP + tRC + tRCD (b-1)/b - tRP (banks-1) - tRP/b, b = bursts per row.
-double refresh_cost(const EmifConfig& c, uint32_t burst) {
-    const double b = static_cast<double>(c.geometry.row_bytes()) / burst;
-    const double banks = c.geometry.banks;
-    return c.timing.trp + c.timing.trc + c.timing.trcd * (b - 1) / b - c.timing.trp * (banks - 1) -
-           c.timing.trp / b;
-}
+using dm642::testing::emif_refresh_cost_cycles;
+using dm642::testing::emif_sequential_read_cycles;
 
 // The pieces the board provides: the register sockets must be bound.
 class Board : public sc_core::sc_module {
@@ -129,10 +113,10 @@ Expected expected_cycles(const Board& b, bool refresh) {
         static_cast<double>(b.cpu_clock.duration(b.l2.access_cycles(false, burst)).value());
     const double eclk_ps = 1e12 / (b.emif_config.clock_mhz * 1e6);
     const double write_eclk = std::ceil(write_ps / eclk_ps);
-    double t = static_cast<double>(emif_read_formula(b.emif_config, kMiB, burst)) +
+    double t = static_cast<double>(emif_sequential_read_cycles(b.emif_config, kMiB, burst)) +
                static_cast<double>(bursts) * write_eclk;
     if (refresh) {
-        t /= 1.0 - refresh_cost(b.emif_config, burst) /
+        t /= 1.0 - emif_refresh_cost_cycles(b.emif_config, burst) /
                        static_cast<double>(b.emif_config.timing.refresh_period_cycles);
     }
     // TR set-up: a few EDMA cycles, expressed in ECLK.

@@ -2,6 +2,9 @@
 // computed here from the timing parameters, not from the model's code.
 #include <gtest/gtest.h>
 
+#include "tests/support/emif_formula.h"
+#include "tests/support/thread_runner.h"
+
 #include <cmath>
 #include <functional>
 #include <vector>
@@ -15,19 +18,7 @@
 namespace dm642 {
 namespace {
 
-// Runs a body in an SC_THREAD: the test initiator.
-class Runner : public sc_core::sc_module {
-public:
-    SC_HAS_PROCESS(Runner);
-    Runner(sc_core::sc_module_name name, std::function<void()> body)
-        : sc_core::sc_module(name), body_(std::move(body)) {
-        SC_THREAD(run);
-    }
-
-private:
-    void run() { body_(); }
-    std::function<void()> body_;
-};
+using Runner = dm642::testing::ThreadRunner;
 
 // The board-side initiators: SystemC requires the EMIF's two target sockets to be bound.
 class BoardPorts : public sc_core::sc_module {
@@ -51,28 +42,8 @@ public:
 constexpr uint64_t kMiB = 1 << 20;
 constexpr uint32_t kBurst = 128;
 
-// Closed form of a sequential read of `bytes` in bursts of `burst` from offset 0 with the bus
-// otherwise idle, no refresh: every burst pays CL + burst/width; each row change pays an
-// activation, tRCD for the first row of each bank, tRP + tRCD afterwards.
-uint64_t formula_no_refresh(const EmifConfig& c, uint64_t bytes, uint32_t burst) {
-    const uint64_t bursts = bytes / burst;
-    const uint64_t beats = burst / c.geometry.bus_bytes;
-    const uint64_t rows = bytes / c.geometry.row_bytes();
-    const uint64_t first_rows = std::min<uint64_t>(rows, c.geometry.banks);
-    return bursts * (c.timing.cas_latency + beats) + first_rows * c.timing.trcd +
-           (rows - first_rows) * (c.timing.trp + c.timing.trcd);
-}
-
-// Cost of one refresh to a sequential stream (docs/models/emif.md): precharge all (tRP) and
-// tRC; re-opening the row it closed (tRCD, when it lands mid-row); minus the precharges it
-// saves, since every other bank's next activation now finds the bank idle (and the next
-// bank's too when it lands on a row change).
-double refresh_cost(const EmifConfig& c, uint32_t burst) {
-    const double bpr = static_cast<double>(c.geometry.row_bytes()) / burst;
-    const double banks = c.geometry.banks;
-    return c.timing.trp + c.timing.trc + c.timing.trcd * (bpr - 1) / bpr -
-           c.timing.trp * (banks - 1) - c.timing.trp / bpr;
-}
+using dm642::testing::emif_refresh_cost_cycles;
+using dm642::testing::emif_sequential_read_cycles;
 
 struct StreamResult {
     uint64_t end_cycle = 0;
@@ -130,12 +101,12 @@ TEST(EmifStream, OneMegabyteSdramToMemoryMatchesTheFormulaAndRefreshShare) {
     EXPECT_TRUE(r.data_ok);
     EXPECT_TRUE(n.data_ok);
     // Without refresh the formula is exact: 8192 x 19 + 4 x 2 + 508 x 4 = 157688 cycles.
-    const uint64_t t0 = formula_no_refresh(cfg_n, kMiB, kBurst);
+    const uint64_t t0 = emif_sequential_read_cycles(cfg_n, kMiB, kBurst);
     EXPECT_EQ(t0, 157688u);
     EXPECT_EQ(n.end_cycle, t0);
     EXPECT_EQ(n.end_time, emif_n.clock().time_of_cycle(t0));
     // With refresh: T = T0 / (1 - c / P), c the cost of one refresh, P the period.
-    const double c = refresh_cost(cfg_r, kBurst);
+    const double c = emif_refresh_cost_cycles(cfg_r, kBurst);
     const double period = static_cast<double>(cfg_r.timing.refresh_period_cycles);
     const double expected = static_cast<double>(t0) / (1.0 - c / period);
     const double measured = static_cast<double>(r.end_cycle);
@@ -224,7 +195,7 @@ TEST(EmifArbitration, UrgentStreamIsNotInterleavedWithALowStream) {
     Runner low("low", [&] { streamer(3, 4 * kMiB, low_end, &low_first_end); });
     Runner urgent("urgent", [&] { streamer(0, 0, urgent_end, nullptr); });
     sc_core::sc_start();
-    const uint64_t alone = formula_no_refresh(cfg, bytes, kBurst);
+    const uint64_t alone = emif_sequential_read_cycles(cfg, bytes, kBurst);
     // Both asked at t = 0 and were decided together: the urgent stream runs as if alone,
     // the low stream's first burst completes only after it.
     EXPECT_EQ(urgent_end, alone);

@@ -1,7 +1,9 @@
 // Background traffic master: timing of its requests alone (closed form) and its yielding to
 // an urgent EDMA stream.
 #include <gtest/gtest.h>
+
 #include <tlm_utils/simple_initiator_socket.h>
+#include "tests/support/thread_runner.h"
 
 #include <functional>
 
@@ -21,18 +23,7 @@ public:
     }
 };
 
-class Runner : public sc_core::sc_module {
-public:
-    SC_HAS_PROCESS(Runner);
-    Runner(sc_core::sc_module_name name, std::function<void()> body)
-        : sc_core::sc_module(name), body_(std::move(body)) {
-        SC_THREAD(run);
-    }
-
-private:
-    void run() { body_(); }
-    std::function<void()> body_;
-};
+using Runner = dm642::testing::ThreadRunner;
 
 EmifConfig no_refresh() {
     Config c;
