@@ -1,0 +1,341 @@
+#include "tb/firmware/ranging_firmware.h"
+
+#include <algorithm>
+#include <bitset>
+#include <cstring>
+#include <stdexcept>
+
+#include "kernels/features.h"
+#include "kernels/gaussian.h"
+#include "kernels/matching.h"
+#include "kernels/postfilter.h"
+#include "kernels/sobel.h"
+#include "models/board/address_map.h"
+#include "models/c64x/cost_config.h"
+#include "models/c64x/ranging_costs.h"
+#include "models/core/params.h"
+#include "models/edma/param.h"
+#include "models/intc/interrupt_selector.h"
+
+namespace dm642 {
+
+namespace {
+
+constexpr unsigned kEdmaCpuInt = 8;  // EDMA_INT -> INT8 (MUXL INTSEL8, its reset value)
+
+}  // namespace
+
+RangingFirmware::Config RangingFirmware::config_from(const dm642::Config& platform) {
+    Config c;
+    c.pipeline.window = static_cast<int>(platform.get_int("algo.window"));
+    c.pipeline.min_disparity = static_cast<int>(platform.get_int("algo.min_disparity"));
+    c.pipeline.max_disparity = static_cast<int>(platform.get_int("algo.max_disparity"));
+    c.pipeline.gauss_size = static_cast<int>(platform.get_int("algo.gauss_size"));
+    c.pipeline.gauss_sigma = platform.get_double("algo.gauss_sigma");
+    c.pipeline.edge_threshold = static_cast<int>(platform.get_int("algo.edge_threshold"));
+    c.cost = cost_params_from_config(platform);
+    return c;
+}
+
+RangingFirmware::RangingFirmware(Board& board, const dm642::Config& platform, const Config& fw,
+                                 std::optional<RectifiedGeometry> geometry, ResultSink sink)
+    : board_(board), fw_(fw), geometry_(geometry), sink_(std::move(sink)) {
+    CaptureLayout layout;
+    layout.ports = kCameras;
+    layout.buffers = fw_.ring_buffers;
+    layout.sdram_address = fw_.sdram_address;
+    plan_ = plan_capture(platform, layout);
+    channel_camera_.fill(-1);
+    for (const CaptureFifoPlan& f : plan_.fifos)
+        channel_camera_.at(f.channel) = static_cast<int>(f.port);
+
+    Os& os = board_.os();
+    field_ready_ = &os.create_semaphore("field_ready", 0);
+    isr_ = &os.bind_hwi(kEdmaCpuInt, "edma_isr", [this](TaskContext& c) { isr_body(c); });
+    task_ = &os.create_task("ranging", fw_.task_priority, [this](TaskContext& c) {
+        init(c);
+        task_body(c);
+    });
+    // A probe, not firmware: it sees every EDMA transfer request, which is how a write into a
+    // buffer the task owns is caught at the moment it lands.
+    board_.edma().add_tr_observer([this](const EdmaTrRecord& r) { on_tr(r); });
+}
+
+void RangingFirmware::init(TaskContext& ctx) {
+    auto w32 = [&](uint64_t address, uint32_t value) {
+        init_bus_errors_ += ctx.write32(address, value) != tlm::TLM_OK_RESPONSE;
+    };
+    // The interrupt selector: EDMA_INT onto INT8. It is the reset MUXL, written anyway so the
+    // firmware does not depend on what ran before it (as CSL's IRQ_map does).
+    w32(InterruptSelector::kBase + InterruptSelector::kMuxlOffset, InterruptSelector::kMuxlReset);
+    // Rings first, then the channel entries, then the ports, then enable: no event may find a
+    // half-written PaRAM.
+    for (const auto& [entry, value] : plan_.param_writes) {
+        EdmaParam v = value;
+        init_bus_errors_ +=
+            ctx.transport(tlm::TLM_WRITE_COMMAND, kEdmaParamBase + edma_entry_offset(entry), &v,
+                          sizeof v) != tlm::TLM_OK_RESPONSE;
+    }
+    const uint64_t mask = plan_.channel_mask;
+    w32(kEdmaParamBase + edma_reg::kCiprl, static_cast<uint32_t>(mask));  // clear stale codes
+    w32(kEdmaParamBase + edma_reg::kCiprh, static_cast<uint32_t>(mask >> 32));
+    w32(kEdmaParamBase + edma_reg::kCierl, static_cast<uint32_t>(mask));
+    w32(kEdmaParamBase + edma_reg::kCierh, static_cast<uint32_t>(mask >> 32));
+    w32(kEdmaParamBase + edma_reg::kEerl, static_cast<uint32_t>(mask));
+    w32(kEdmaParamBase + edma_reg::kEerh, static_cast<uint32_t>(mask >> 32));
+    for (unsigned p = 0; p < kCameras; ++p) {
+        const uint64_t base = kVideoPortMap[p].reg_base;
+        w32(base + vp::kVcathrld, plan_.vp_setup.vcathrld);
+        w32(base + vp::kVcaevtct, plan_.vp_setup.vcaevtct);
+        w32(base + vp::kVpie, plan_.vp_setup.vpie);
+        w32(base + vp::kVcactl, plan_.vp_setup.vcactl);
+    }
+    init_done_ = true;
+}
+
+void RangingFirmware::isr_body(TaskContext& ctx) {
+    tlm::tlm_response_status s1 = tlm::TLM_OK_RESPONSE;
+    tlm::tlm_response_status s2 = tlm::TLM_OK_RESPONSE;
+    const uint32_t lo = ctx.read32(kEdmaParamBase + edma_reg::kCiprl, &s1);
+    const uint32_t hi = ctx.read32(kEdmaParamBase + edma_reg::kCiprh, &s2);
+    isr_bus_errors_ += (s1 != tlm::TLM_OK_RESPONSE) + (s2 != tlm::TLM_OK_RESPONSE);
+    const uint64_t cipr = ((uint64_t{hi} << 32) | lo) & plan_.channel_mask;
+    // Write-1-to-clear only the codes this ISR handles.
+    if (static_cast<uint32_t>(cipr) != 0)
+        isr_bus_errors_ += ctx.write32(kEdmaParamBase + edma_reg::kCiprl,
+                                       static_cast<uint32_t>(cipr)) != tlm::TLM_OK_RESPONSE;
+    if ((cipr >> 32) != 0)
+        isr_bus_errors_ += ctx.write32(kEdmaParamBase + edma_reg::kCiprh,
+                                       static_cast<uint32_t>(cipr >> 32)) != tlm::TLM_OK_RESPONSE;
+    ctx.consume(fw_.isr_body_cycles);
+    for (unsigned ch = 0; ch < 64; ++ch) {
+        if ((cipr >> ch) & 1u)
+            ++completions_[ch];
+    }
+    // A camera's field is complete when all three of its FIFOs (Y, Cb, Cr) finished it.
+    for (unsigned p = 0; p < kCameras; ++p) {
+        uint64_t done = ~uint64_t{0};
+        for (const CaptureFifoPlan& f : plan_.fifos) {
+            if (f.port == p)
+                done = std::min(done, completions_[f.channel]);
+        }
+        while (fields_done_[p] < done) {
+            ++fields_done_[p];
+            ctx.sem_post(*field_ready_);
+        }
+    }
+}
+
+void RangingFirmware::on_tr(const EdmaTrRecord& r) {
+    if (r.channel >= 64 || channel_camera_[r.channel] < 0 || r.error)
+        return;
+    const auto cam = static_cast<unsigned>(channel_camera_[r.channel]);
+    // The linked ring moves on one slot per completed field, so the TR's destination slot is
+    // the channel's completed-field count modulo the ring (the capture plan's order).
+    const CaptureFifoPlan* fifo = nullptr;
+    for (const CaptureFifoPlan& f : plan_.fifos) {
+        if (f.channel == r.channel)
+            fifo = &f;
+    }
+    const uint64_t field = probe_fields_[r.channel];
+    const auto slot = static_cast<unsigned>(field % fifo->buffers.size());
+    if (owned_[cam] == static_cast<int>(slot))
+        races_.push_back({cam, slot, r.channel, r.end_time});
+    if (!r.final)
+        return;
+    ++probe_fields_[r.channel];
+    uint64_t done = ~uint64_t{0};
+    for (const CaptureFifoPlan& f : plan_.fifos) {
+        if (f.port == cam)
+            done = std::min(done, probe_fields_[f.channel]);
+    }
+    while (field_time_[cam].size() < done)
+        field_time_[cam].push_back(r.end_time);
+}
+
+uint64_t RangingFirmware::hwi_cycles() const {
+    uint64_t sum = 0;
+    for (const auto& t : board_.os().threads()) {
+        if (t->kind() == ContextKind::kHwi)
+            sum += t->stats().total_cycles();
+    }
+    return sum;
+}
+
+void RangingFirmware::task_body(TaskContext& ctx) {
+    for (;;) {
+        ctx.sem_pend(*field_ready_);
+        // The ISR updates the counts; read them with interrupts off, as on the DSP.
+        const bool enabled = ctx.hwi_disable();
+        const uint64_t pairs = std::min(fields_done_[0], fields_done_[1]);
+        ctx.hwi_restore(enabled);
+        if (pairs <= next_pair_)
+            continue;  // only one camera has a new field
+        // The newest complete pair; any older complete pairs are dropped.
+        const uint64_t pair = pairs - 1;
+        const uint64_t dropped = pair - next_pair_;
+        dropped_ += dropped;
+        next_pair_ = pair + 1;
+        range_pair(ctx, pair, dropped);
+    }
+}
+
+cv::Mat RangingFirmware::read_field(TaskContext& ctx, unsigned camera, unsigned buffer) {
+    const CaptureFifoPlan& y = plan_.fifos.at(camera * kComponents);  // Y FIFO of the port
+    const int rows = static_cast<int>(y.events_per_field);
+    const int cols = static_cast<int>(y.block_bytes);
+    const uint32_t address = y.buffers.at(buffer);
+    cv::Mat m(rows, cols, CV_8UC1);
+    // SDRAM sits behind the L2 cache, which grants no DMI to external memory (its fills must
+    // be timed), so the bytes come through the Bus decode to the EMIF's storage as a debug
+    // read: no simulated time, the kernel's cost model charges the streaming instead.
+    if (const uint8_t* src = ctx.dmi_pointer(address, y.field_bytes, false)) {
+        std::memcpy(m.data, src, y.field_bytes);
+    } else {
+        ++debug_reads_;
+        tlm::tlm_response_status status = tlm::TLM_INCOMPLETE_RESPONSE;
+        const unsigned got = board_.debug_read(address, m.data, y.field_bytes, &status);
+        read_errors_ += got != y.field_bytes || status != tlm::TLM_OK_RESPONSE;
+    }
+    return m;
+}
+
+void RangingFirmware::charge(TaskContext& ctx, const RangingCost& cost, const char* kernel,
+                             FrameResult& result) {
+    const RangingKernelCost* k = cost.find(kernel);
+    if (k == nullptr)
+        throw std::logic_error(std::string("ranging firmware: no cost for kernel ") + kernel);
+    const auto cpu = static_cast<uint64_t>(k->cost.cpu_cycles);
+    const auto stall = static_cast<uint64_t>(k->cost.stall_cycles);
+    ctx.set_activity(kernel);
+    ctx.consume(cpu, stall);
+    ctx.set_activity("");
+    result.kernels.push_back({kernel, k->cost.cpu_cycles, k->cost.stall_cycles});
+    result.charged_cycles += k->cost.cpu_cycles + k->cost.stall_cycles;
+}
+
+void RangingFirmware::range_pair(TaskContext& ctx, uint64_t pair, uint64_t dropped) {
+    FrameResult res;
+    res.index = published_;
+    res.dropped_before = dropped;
+    for (unsigned p = 0; p < kCameras; ++p) {
+        res.field[p] = pair;
+        res.buffer[p] = static_cast<unsigned>(pair % fw_.ring_buffers);
+        res.capture_time[p] = pair < field_time_[p].size() ? field_time_[p][pair] : ctx.now();
+        owned_[p] = static_cast<int>(res.buffer[p]);
+    }
+    const sc_core::sc_time owned_from = ctx.now();
+
+    const uint32_t h0 = ctx.clk_gethtime();
+    res.start_time = ctx.now();
+    const uint64_t hwi0 = hwi_cycles();
+
+    const PipelineParams& params = fw_.pipeline;
+    const cv::Mat left = read_field(ctx, 0, res.buffer[0]);
+    const cv::Mat right = read_field(ctx, 1, res.buffer[1]);
+    validate_pipeline_params(params, left.cols, left.rows);
+
+    // Each kernel runs natively (zero simulated time) and is then charged the cycles the C64x
+    // model predicts for what it processed, so the ISR can preempt it mid-kernel.
+    PipelineWorkload work;
+    work.width = left.cols;
+    work.height = left.rows;
+    work.window = params.window;
+    work.disparities = params.max_disparity - params.min_disparity + 1;
+    const GaussianKernel kernel = make_gaussian_kernel(params.gauss_size, params.gauss_sigma);
+    work.gauss_taps = static_cast<int>(kernel.taps.size());
+    auto stage = [&](const char* name) {
+        charge(ctx, predict_ranging_cost(work, params, fw_.cost), name, res);
+    };
+
+    cv::Mat left_g, right_g;
+    gaussian_blur(left, left_g, kernel);
+    gaussian_blur(right, right_g, kernel);
+    stage("gaussian");
+
+    cv::Mat left_m, right_m;
+    pipeline_prefilter(left_g, params, left_m);
+    pipeline_prefilter(right_g, params, right_m);
+    stage("prefilter");
+
+    cv::Mat magnitude, direction;
+    sobel_8dir(left_g, magnitude, direction);
+    stage("sobel");
+
+    cv::Mat features;
+    work.feature_pixels =
+        select_features(magnitude, pipeline_edge_threshold(magnitude, params), features);
+    stage("features");
+
+    // One native sweep gives both references (as run_pipeline does); the right reference is
+    // charged later, as match_right, where the firmware runs it.
+    const MatchParams match = pipeline_match_params(params);
+    const cv::Mat mask = params.dense ? cv::Mat() : features;
+    const bool lr = params.lr_max_diff >= 0;
+    cv::Mat raw, right_disp;
+    MatchStats right_stats;
+    const MatchStats left_stats =
+        lr ? match_sad_both(left_m, right_m, mask, match, raw, right_disp, &right_stats)
+           : match_sad(left_m, right_m, mask, match, MatchReference::kLeft, raw);
+    work.left_searches = left_stats.searches;
+    work.left_matches = left_stats.matches;
+    stage("match_left");
+
+    cv::Mat after_conf;
+    if (params.confidence_threshold < 0) {
+        after_conf = raw;
+        work.valid_after_confidence = left_stats.matches;
+    } else {
+        const ConfidenceStats conf =
+            confidence_filter(left_g, raw, pipeline_confidence_params(params), after_conf);
+        work.confidence_regions = conf.regions;
+        work.valid_after_confidence = conf.survivors;
+        stage("confidence");
+    }
+
+    cv::Mat disparity;
+    if (lr) {
+        stage("lr_lookup");
+        work.right_searches = right_stats.searches;
+        work.right_matches = right_stats.matches;
+        stage("match_right");
+        const LeftRightStats lrs =
+            left_right_filter(after_conf, right_disp, params.lr_max_diff, disparity);
+        work.valid_after_lr = lrs.survivors;
+        stage("left_right");
+    } else {
+        disparity = after_conf;
+        work.valid_after_lr = work.valid_after_confidence;
+    }
+
+    if (geometry_) {
+        const RangeEstimate range =
+            median_distance(disparity, *geometry_, cv::Rect(0, 0, disparity.cols, disparity.rows));
+        res.has_distance = range.has_distance;
+        res.distance_mm = range.distance_mm;
+    }
+    stage("triangulation");
+
+    const uint32_t h1 = ctx.clk_gethtime();
+    res.end_time = ctx.now();
+    res.preempted_cycles = hwi_cycles() - hwi0;
+    res.htime_ticks = h1 - h0;
+    res.ranging_ms = static_cast<double>(res.htime_ticks) / ctx.clk_countspms();
+    res.features = work.feature_pixels;
+    res.valid_points = work.valid_after_lr;
+    if (fw_.keep_maps) {
+        res.disparity = disparity.clone();
+        res.left = left;
+    }
+
+    // The pair is released once the result is computed: from here the EDMA may refill it.
+    for (unsigned p = 0; p < kCameras; ++p) {
+        ownership_.push_back({p, res.buffer[p], owned_from, ctx.now()});
+        owned_[p] = -1;
+    }
+    ++published_;
+    if (sink_)
+        sink_(res);
+}
+
+}  // namespace dm642

@@ -1,0 +1,161 @@
+// The ranging firmware of the paper (issue 5) as DSP/BIOS threads on the assembled Board:
+//
+//   init (in the ranging task, first thing after BIOS_start): VP0/VP1 capture words, linked
+//   PaRAM rings of N frame buffers per FIFO in SDRAM (plan_capture), CIER/EER, MUXL (EDMA_INT
+//   -> INT8), all written through the core's bus path so they cost what they cost.
+//   edma_isr (HWI, INT8): reads and clears CIPR over the bus, counts completed fields per
+//   camera and posts `field_ready` once per completed camera field.
+//   ranging (TSK): waits for a new field of both cameras, owns the newest complete stereo
+//   pair, reads CLK_gethtime, runs each kernel natively and charges its predicted cycles with
+//   consume(cpu, stall) (preemptible), triangulates, reads CLK_gethtime, publishes a
+//   FrameResult, releases the buffers.
+//
+// docs/firmware.md describes the threads, the ownership rule and what each kernel is charged.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "kernels/pipeline.h"
+#include "kernels/triangulation.h"
+#include "models/board/board.h"
+#include "models/board/capture_plan.h"
+#include "models/c64x/cost_model.h"
+#include "models/c64x/ranging_costs.h"
+
+namespace dm642 {
+
+struct KernelCycles {
+    std::string name;  // the ranging_costs kernel name ("gaussian", ..., "triangulation")
+    int64_t cpu_cycles = 0;
+    int64_t stall_cycles = 0;
+};
+
+struct FrameResult {
+    uint64_t index = 0;                            // 0, 1, ... in publication order
+    std::array<uint64_t, 2> field = {0, 0};        // field number per camera (0 = first captured)
+    std::array<unsigned, 2> buffer = {0, 0};       // ring slot per camera
+    std::array<sc_core::sc_time, 2> capture_time;  // when each field's last TR completed
+    sc_core::sc_time start_time;                   // just after the first CLK_gethtime
+    sc_core::sc_time end_time;                     // just after the second CLK_gethtime
+    uint32_t htime_ticks = 0;                      // CLK_gethtime difference (CPU/8)
+    double ranging_ms = 0;                         // htime_ticks / CLK_countspms
+    std::vector<KernelCycles> kernels;             // in firmware order
+    int64_t charged_cycles = 0;                    // sum of cpu + stall over kernels
+    int64_t features = 0;
+    int64_t valid_points = 0;  // disparities after both filters
+    bool has_distance = false;
+    double distance_mm = 0;       // median over the whole left view, when geometry is given
+    uint64_t dropped_before = 0;  // stereo pairs skipped since the previous result
+    // Cycles of HWIs (CLK tick, EDMA ISR, entry/exit included) that ran between the two
+    // CLK_gethtime calls: the preemption inside the measured window.
+    uint64_t preempted_cycles = 0;
+    cv::Mat disparity;  // final map (CV_32FC1), only with Config::keep_maps
+    cv::Mat left;       // the captured Y field the task read (CV_8UC1), only with keep_maps
+};
+
+struct BufferRace {
+    unsigned camera = 0;
+    unsigned buffer = 0;
+    unsigned channel = 0;
+    sc_core::sc_time time;  // end of the EDMA transfer request that wrote into it
+};
+
+struct OwnershipInterval {
+    unsigned camera = 0;
+    unsigned buffer = 0;
+    sc_core::sc_time begin;
+    sc_core::sc_time end;
+};
+
+class RangingFirmware {
+public:
+    struct Config {
+        unsigned ring_buffers = 3;  // frame buffers per FIFO (per camera and component)
+        uint32_t sdram_address = 0x80000000u;
+        int task_priority = 5;
+        // Cycles of the ISR body besides its four CIPR bus accesses (bookkeeping, posts).
+        uint64_t isr_body_cycles = 100;
+        bool keep_maps = false;  // copy the disparity map and the left field into results
+        PipelineParams pipeline;
+        CostParams cost;
+    };
+    using ResultSink = std::function<void(const FrameResult&)>;
+
+    // Creates the OS objects on board.os() (call before sc_start). `config` is the platform
+    // Config the Board was built from (capture plan); `fw` the firmware settings.
+    RangingFirmware(Board& board, const dm642::Config& platform, const Config& fw,
+                    std::optional<RectifiedGeometry> geometry, ResultSink sink);
+
+    // Firmware settings from the platform parameters: algo.* into the pipeline,
+    // the cost parameters (cost_params_from_config).
+    static Config config_from(const dm642::Config& platform);
+
+    const CapturePlan& plan() const { return plan_; }
+    uint64_t frames_published() const { return published_; }
+    uint64_t frames_dropped() const { return dropped_; }
+    uint64_t fields_completed(unsigned camera) const { return fields_done_[camera]; }
+    const std::vector<BufferRace>& buffer_races() const { return races_; }
+    const std::vector<OwnershipInterval>& ownership() const { return ownership_; }
+    bool init_done() const { return init_done_; }
+    uint64_t init_bus_errors() const { return init_bus_errors_; }
+    uint64_t isr_bus_errors() const { return isr_bus_errors_; }
+    // Field reads that went through the Bus as debug reads because the core had no DMI for
+    // them (SDRAM behind the L2 cache), and those that failed.
+    uint64_t debug_reads() const { return debug_reads_; }
+    uint64_t read_errors() const { return read_errors_; }
+    Task& task() { return *task_; }
+    Hwi& isr() { return *isr_; }
+
+private:
+    static constexpr unsigned kCameras = 2;
+    static constexpr unsigned kComponents = 3;
+
+    void init(TaskContext& ctx);
+    void isr_body(TaskContext& ctx);
+    void task_body(TaskContext& ctx);
+    void range_pair(TaskContext& ctx, uint64_t pair, uint64_t dropped);
+    void charge(TaskContext& ctx, const RangingCost& cost, const char* kernel, FrameResult& result);
+    cv::Mat read_field(TaskContext& ctx, unsigned camera, unsigned buffer);
+    void on_tr(const EdmaTrRecord& record);
+    uint64_t hwi_cycles() const;
+
+    Board& board_;
+    Config fw_;
+    std::optional<RectifiedGeometry> geometry_;
+    ResultSink sink_;
+    CapturePlan plan_;
+    Semaphore* field_ready_ = nullptr;
+    Task* task_ = nullptr;
+    Hwi* isr_ = nullptr;
+
+    // Per channel 0..63: completions so far and which camera/component it serves.
+    std::array<uint64_t, 64> completions_{};
+    std::array<int, 64> channel_camera_{};
+    // ISR-maintained: completed fields per camera and the completion time of the newest one.
+    std::array<uint64_t, kCameras> fields_done_{};
+    std::array<std::vector<sc_core::sc_time>, kCameras> field_time_;
+    // Probe: completed fields per channel, from the TR stream (drives the race check).
+    std::array<uint64_t, 64> probe_fields_{};
+    // Task state: the first stereo pair (field number) not yet consumed or dropped.
+    uint64_t next_pair_ = 0;
+    // Ownership: ring slot owned per camera (-1 none).
+    std::array<int, kCameras> owned_{-1, -1};
+    std::vector<BufferRace> races_;
+    std::vector<OwnershipInterval> ownership_;
+    uint64_t published_ = 0;
+    uint64_t dropped_ = 0;
+    bool init_done_ = false;
+    uint64_t init_bus_errors_ = 0;
+    uint64_t isr_bus_errors_ = 0;
+    uint64_t debug_reads_ = 0;
+    uint64_t read_errors_ = 0;
+};
+
+}  // namespace dm642

@@ -1,0 +1,258 @@
+// The ranging firmware (tb/firmware) on the assembled Board: tsukuba fitted to PAL travels
+// camera -> TVP5150 -> VP0/VP1 -> EDMA -> SDRAM, the EDMA ISR and the ranging task run under
+// the DSP/BIOS model, and each published result is checked against the same pipeline run
+// natively on the image the documented capture path must deliver.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <systemc>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "kernels/pipeline.h"
+#include "models/board/board.h"
+#include "models/core/params.h"
+#include "models/tvp5150/bt656.h"
+#include "models/tvp5150/pal_fit.h"
+#include "models/vport/half_scale.h"
+#include "tb/firmware/ranging_firmware.h"
+
+using namespace dm642;
+
+namespace {
+
+const cv::Mat& tsukuba(bool right) {
+    static const cv::Mat l =
+        cv::imread(std::string(DM642_TEST_DATA) + "/middlebury2001/tsukuba/imL.png");
+    static const cv::Mat r =
+        cv::imread(std::string(DM642_TEST_DATA) + "/middlebury2001/tsukuba/imR.png");
+    return right ? r : l;
+}
+
+// The Y field the capture path must put in SDRAM (tests/models/board/test_board_capture.cpp):
+// field 1 (even frame rows) of the PAL-fitted picture, BT.656-limited, each line 1/2 scaled.
+cv::Mat expected_y(const cv::Mat& src) {
+    const bt656::Frame422 f = fit_to_pal(src);
+    cv::Mat out(bt656::kFieldLines, 360, CV_8UC1);
+    std::vector<uint8_t> y(720);
+    for (int l = 0; l < out.rows; ++l) {
+        const int row = 2 * l;
+        for (int i = 0; i < 720; ++i)
+            y[i] = bt656::clamp_sample(f.y[row * 720 + i]);
+        half_scale_line(y.data(), 720, out.ptr<uint8_t>(l));
+    }
+    return out;
+}
+
+bool same_bits(const cv::Mat& a, const cv::Mat& b) {
+    if (a.size() != b.size() || a.type() != b.type())
+        return false;
+    for (int r = 0; r < a.rows; ++r) {
+        if (std::memcmp(a.ptr(r), b.ptr(r), a.cols * a.elemSize()) != 0)
+            return false;
+    }
+    return true;
+}
+
+struct Bench {
+    dm642::Config cfg;
+    std::unique_ptr<Board> board;
+    std::unique_ptr<RangingFirmware> fw;
+    std::vector<FrameResult> results;
+    double wall_s = 0;
+
+    Bench(uint64_t frames, unsigned ring, bool keep_maps) {
+        cfg.set("run.frames", std::to_string(frames), "test");
+        board = std::make_unique<Board>("board", cfg);
+        for (unsigned cam = 0; cam < 2; ++cam)
+            board->set_frame_source(cam, [cam](uint64_t) { return tsukuba(cam == 1); });
+        RangingFirmware::Config fc = RangingFirmware::config_from(cfg);
+        fc.ring_buffers = ring;
+        fc.keep_maps = keep_maps;
+        RectifiedGeometry g;
+        g.fx = g.fy = 400;
+        g.cx_left = g.cx_right = 180;
+        g.cy = 144;
+        g.baseline_mm = 100;
+        fw = std::make_unique<RangingFirmware>(
+            *board, cfg, fc, g, [this](const FrameResult& r) { results.push_back(r); });
+    }
+    // The right camera is 10 ms late; leave room for the last pair's ranging.
+    void run(uint64_t frames) {
+        const auto w0 = std::chrono::steady_clock::now();
+        sc_core::sc_start(
+            sc_core::sc_time(40.0 * static_cast<double>(frames) + 150.0, sc_core::SC_MS));
+        wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+        const double sim_s = sc_core::sc_time_stamp().to_seconds();
+        std::printf("[ speed    ] %.3f s simulated in %.2f s wall (sim/wall %.4f), %zu results\n",
+                    sim_s, wall_s, sim_s / wall_s, results.size());
+        for (const FrameResult& r : results) {
+            std::printf(
+                "[ frame %2llu ] pair %llu buf %u/%u captured %.3f/%.3f ms start %.3f end %.3f ms"
+                " ticks %u = %.3f ms, charged %lld + isr %llu cycles, features %lld valid %lld"
+                " dist %.0f mm dropped %llu\n",
+                static_cast<unsigned long long>(r.index),
+                static_cast<unsigned long long>(r.field[0]), r.buffer[0], r.buffer[1],
+                r.capture_time[0].to_seconds() * 1e3, r.capture_time[1].to_seconds() * 1e3,
+                r.start_time.to_seconds() * 1e3, r.end_time.to_seconds() * 1e3, r.htime_ticks,
+                r.ranging_ms, static_cast<long long>(r.charged_cycles),
+                static_cast<unsigned long long>(r.preempted_cycles),
+                static_cast<long long>(r.features), static_cast<long long>(r.valid_points),
+                r.distance_mm, static_cast<unsigned long long>(r.dropped_before));
+        }
+        for (size_t i = 0; i < fw->buffer_races().size() && i < 3; ++i) {
+            const BufferRace& r = fw->buffer_races()[i];
+            std::printf("[ race     ] camera %u buffer %u channel %u at %.3f ms\n", r.camera,
+                        r.buffer, r.channel, r.time.to_seconds() * 1e3);
+        }
+        std::printf("[ firmware ] published %llu dropped %llu races %zu debug reads %llu\n",
+                    static_cast<unsigned long long>(fw->frames_published()),
+                    static_cast<unsigned long long>(fw->frames_dropped()),
+                    fw->buffer_races().size(), static_cast<unsigned long long>(fw->debug_reads()));
+    }
+};
+
+std::string serialize(const std::vector<FrameResult>& results) {
+    std::ostringstream o;
+    for (const FrameResult& r : results) {
+        o << r.index << ' ' << r.field[0] << ' ' << r.field[1] << ' ' << r.buffer[0] << ' '
+          << r.buffer[1] << ' ' << r.capture_time[0].value() << ' ' << r.capture_time[1].value()
+          << ' ' << r.start_time.value() << ' ' << r.end_time.value() << ' ' << r.htime_ticks << ' '
+          << r.ranging_ms << ' ' << r.charged_cycles << ' ' << r.preempted_cycles << ' '
+          << r.features << ' ' << r.valid_points << ' ' << r.has_distance << ' ' << r.distance_mm
+          << ' ' << r.dropped_before;
+        for (const KernelCycles& k : r.kernels)
+            o << ' ' << k.name << ':' << k.cpu_cycles << '/' << k.stall_cycles;
+        o << '\n';
+    }
+    return o.str();
+}
+
+}  // namespace
+
+TEST(Firmware, TsukubaThroughTheWholePathMatchesTheNativePipelineWithoutRacesInA4Ring) {
+    ASSERT_FALSE(tsukuba(false).empty());
+    constexpr uint64_t kFrames = 8;
+    // At the defaults the ranging takes ~63.6 ms, so by the rule of docs/firmware.md
+    // (ring >= (ranging + 68.4 ms) / 40 ms) the ring needs 4 buffers; with 3 the EDMA refills
+    // the left buffer of a pair taken late (measured: first race at 281.47 ms).
+    Bench b(kFrames, 4, true);
+    b.run(kFrames);
+    RangingFirmware& fw = *b.fw;
+
+    EXPECT_TRUE(fw.init_done());
+    EXPECT_EQ(fw.init_bus_errors(), 0u);
+    EXPECT_EQ(fw.isr_bus_errors(), 0u);
+    EXPECT_EQ(fw.read_errors(), 0u);
+    for (unsigned p = 0; p < 2; ++p) {
+        EXPECT_EQ(fw.fields_completed(p), kFrames) << p;
+        EXPECT_FALSE(b.board->vport(p).first_overrun().has_value()) << p;
+    }
+    ASSERT_FALSE(b.results.empty());
+    // Every complete pair is either ranged or counted as dropped.
+    EXPECT_EQ(fw.frames_published() + fw.frames_dropped(), kFrames);
+    EXPECT_TRUE(fw.buffer_races().empty());
+
+    const cv::Mat want_l = expected_y(tsukuba(false));
+    const cv::Mat want_r = expected_y(tsukuba(true));
+    const PipelineResult native =
+        run_pipeline(want_l, want_r, RangingFirmware::config_from(b.cfg).pipeline);
+    const double cycles_per_tick = 8.0;  // CLK_gethtime counts CPU/8
+    for (const FrameResult& r : b.results) {
+        SCOPED_TRACE("frame " + std::to_string(r.index));
+        EXPECT_GT(r.features, 0);
+        EXPECT_GT(r.valid_points, 0);
+        EXPECT_TRUE(same_bits(r.left, want_l));
+        EXPECT_TRUE(same_bits(r.disparity, native.disparity));
+        EXPECT_EQ(r.features, native.workload.feature_pixels);
+        EXPECT_EQ(r.valid_points, native.workload.valid_after_lr);
+        EXPECT_TRUE(r.has_distance);
+        EXPECT_GT(r.distance_mm, 0);
+        ASSERT_EQ(r.kernels.size(), 10u);
+        int64_t sum = 0;
+        for (const KernelCycles& k : r.kernels)
+            sum += k.cpu_cycles + k.stall_cycles;
+        EXPECT_EQ(sum, r.charged_cycles);
+        // The measured window is the charged kernel cycles plus the HWIs that preempted it
+        // (CLK ticks, EDMA ISR, their entry/exit), to the timer's CPU/8 resolution.
+        const double measured = r.htime_ticks * cycles_per_tick;
+        const double accounted = static_cast<double>(r.charged_cycles + r.preempted_cycles);
+        EXPECT_NEAR(measured, accounted, cycles_per_tick);
+        EXPECT_GT(r.preempted_cycles, 0u);  // at least the 1 ms CLK tick
+        EXPECT_DOUBLE_EQ(r.ranging_ms, r.htime_ticks / 75000.0);
+        // The pair was complete before the task started on it.
+        EXPECT_LE(r.capture_time[0], r.start_time);
+        EXPECT_LE(r.capture_time[1], r.start_time);
+        EXPECT_NEAR((r.end_time - r.start_time).to_seconds() * 1e3, r.ranging_ms, 1e-4);
+    }
+    for (const OwnershipInterval& o : fw.ownership())
+        EXPECT_LT(o.begin, o.end);
+}
+
+TEST(Firmware, TwoRunsGiveIdenticalResults) {
+    // SystemC elaborates once per process, so each run is a forked child that sends its
+    // serialized results back through a pipe.
+    auto run_child = []() -> std::string {
+        int fd[2];
+        if (pipe(fd) != 0)
+            return "pipe failed";
+        const pid_t pid = fork();
+        if (pid == 0) {
+            close(fd[0]);
+            Bench b(4, 3, false);
+            b.run(4);
+            const std::string text = serialize(b.results);
+            const ssize_t n = write(fd[1], text.data(), text.size());
+            close(fd[1]);
+            _exit(n == static_cast<ssize_t>(text.size()) ? 0 : 1);
+        }
+        close(fd[1]);
+        std::string text;
+        char buf[4096];
+        ssize_t n;
+        while ((n = read(fd[0], buf, sizeof buf)) > 0)
+            text.append(buf, static_cast<size_t>(n));
+        close(fd[0]);
+        int status = 0;
+        waitpid(pid, &status, 0);
+        if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+            return "child failed";
+        return text;
+    };
+    const std::string a = run_child();
+    const std::string b = run_child();
+    std::printf("%s", a.c_str());
+    EXPECT_NE(a.find("gaussian:"), std::string::npos);
+    EXPECT_EQ(a, b);
+}
+
+TEST(Firmware, AOneBufferRingIsCaughtAsABufferRace) {
+    constexpr uint64_t kFrames = 4;
+    Bench b(kFrames, 1, false);
+    b.run(kFrames);
+    const RangingFirmware& fw = *b.fw;
+    ASSERT_FALSE(b.results.empty());
+    ASSERT_FALSE(fw.buffer_races().empty());
+    const BufferRace& first = fw.buffer_races().front();
+    std::printf("[ race     ] first: camera %u buffer %u channel %u at %.3f ms, %zu in all\n",
+                first.camera, first.buffer, first.channel, first.time.to_seconds() * 1e3,
+                fw.buffer_races().size());
+    EXPECT_EQ(first.buffer, 0u);
+    // Each race lies inside an ownership interval of its camera and buffer.
+    for (const BufferRace& r : fw.buffer_races()) {
+        bool inside = false;
+        for (const OwnershipInterval& o : fw.ownership())
+            inside |= o.camera == r.camera && o.buffer == r.buffer && o.begin <= r.time &&
+                      r.time <= o.end;
+        EXPECT_TRUE(inside) << r.time;
+    }
+}
