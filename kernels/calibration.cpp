@@ -14,6 +14,7 @@
 
 #include "kernels/errors.h"
 #include "kernels/io.h"
+#include "kernels/yaml_reader.h"
 
 namespace dm642 {
 
@@ -29,143 +30,6 @@ namespace {
 
 // ---------------------------------------------------------------------------------------------
 // Project YAML
-
-// Locates errors as "file:line:col" (1-based, as editors count).
-std::string where(const std::string& file, const YAML::Node& node) {
-    const YAML::Mark mark = node.Mark();
-    if (mark.line < 0)
-        return file;
-    return file + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
-}
-
-class YamlReader {
-public:
-    explicit YamlReader(std::string file) : file_(std::move(file)) {}
-
-    [[noreturn]] void fail(const YAML::Node& node, const std::string& field,
-                           const std::string& what) const {
-        throw_input_error(where(file_, node), field, what);
-    }
-
-    void require_map(const YAML::Node& node, const std::string& field) const {
-        if (!node.IsMap())
-            fail(node, field, "expected a mapping of fields");
-    }
-
-    // Strict: a misspelt key would otherwise silently fall back to a default.
-    void check_keys(const YAML::Node& map, const std::string& field,
-                    const std::set<std::string>& allowed) const {
-        for (const auto& entry : map) {
-            const std::string key = entry.first.Scalar();
-            if (allowed.count(key) == 0) {
-                std::string list;
-                for (const auto& a : allowed)
-                    list += (list.empty() ? "" : ", ") + a;
-                fail(entry.first, join(field, key),
-                     "unknown field (expected one of: " + list + ")");
-            }
-        }
-    }
-
-    YAML::Node required(const YAML::Node& map, const std::string& parent,
-                        const std::string& key) const {
-        YAML::Node child = map[key];
-        if (!child)
-            fail(map, join(parent, key), "missing required field");
-        return child;
-    }
-
-    double number(const YAML::Node& node, const std::string& field) const {
-        if (!node.IsScalar())
-            fail(node, field, "expected a number");
-        double value = 0;
-        try {
-            value = node.as<double>();
-        } catch (const YAML::Exception&) {
-            fail(node, field, "expected a number, got '" + node.Scalar() + "'");
-        }
-        if (!std::isfinite(value))
-            fail(node, field, "expected a finite number, got " + node.Scalar());
-        return value;
-    }
-
-    double positive(const YAML::Node& node, const std::string& field) const {
-        const double value = number(node, field);
-        if (value <= 0)
-            fail(node, field, "expected a positive number, got " + node.Scalar());
-        return value;
-    }
-
-    int positive_int(const YAML::Node& node, const std::string& field) const {
-        if (!node.IsScalar())
-            fail(node, field, "expected a positive integer");
-        long long value = 0;
-        try {
-            value = node.as<long long>();
-        } catch (const YAML::Exception&) {
-            fail(node, field, "expected a positive integer, got '" + node.Scalar() + "'");
-        }
-        if (value <= 0 || value > std::numeric_limits<int>::max()) {
-            fail(node, field, "expected a positive integer, got " + node.Scalar());
-        }
-        return static_cast<int>(value);
-    }
-
-    bool boolean(const YAML::Node& node, const std::string& field) const {
-        if (!node.IsScalar())
-            fail(node, field, "expected true or false");
-        try {
-            return node.as<bool>();
-        } catch (const YAML::Exception&) {
-            fail(node, field, "expected true or false, got '" + node.Scalar() + "'");
-        }
-    }
-
-    // A flat list of n numbers, or (rows x cols = n) as a list of rows.
-    std::vector<double> numbers(const YAML::Node& node, const std::string& field, size_t rows,
-                                size_t cols) const {
-        const size_t n = rows * cols;
-        const std::string shape = rows == 1 ? std::to_string(n) + " numbers"
-                                            : std::to_string(n) + " numbers (flat, or " +
-                                                  std::to_string(rows) + " rows of " +
-                                                  std::to_string(cols) + ")";
-        if (!node.IsSequence())
-            fail(node, field, "expected a list of " + shape);
-        std::vector<double> values;
-        const bool nested = node.size() > 0 && node[0].IsSequence();
-        if (nested && rows > 1) {
-            if (node.size() != rows) {
-                fail(node, field,
-                     "expected " + shape + ", got " + std::to_string(node.size()) + " rows");
-            }
-            for (size_t r = 0; r < rows; ++r) {
-                const YAML::Node row = node[r];
-                const std::string row_field = field + "[" + std::to_string(r) + "]";
-                if (!row.IsSequence() || row.size() != cols) {
-                    fail(row, row_field, "expected a row of " + std::to_string(cols) + " numbers");
-                }
-                for (size_t c = 0; c < cols; ++c) {
-                    values.push_back(number(row[c], row_field + "[" + std::to_string(c) + "]"));
-                }
-            }
-            return values;
-        }
-        if (node.size() != n) {
-            fail(node, field, "expected " + shape + ", got " + std::to_string(node.size()));
-        }
-        for (size_t i = 0; i < n; ++i) {
-            values.push_back(number(node[i], field + "[" + std::to_string(i) + "]"));
-        }
-        return values;
-    }
-
-    static std::string join(const std::string& parent, const std::string& key) {
-        return parent.empty() ? key : parent + "." + key;
-    }
-
-private:
-    std::string file_;
-};
 
 CameraIntrinsics read_camera(const YamlReader& reader, const YAML::Node& node,
                              const std::string& field) {
@@ -310,21 +174,7 @@ bool looks_like_middlebury(const std::string& text) {
 }  // namespace
 
 StereoCalibration parse_calibration_yaml(const std::string& text, const std::string& file_name) {
-    YAML::Node root;
-    try {
-        root = YAML::Load(text);
-    } catch (const YAML::Exception& e) {
-        // Keep the message one printable line whatever bytes the parser quotes.
-        std::string msg = e.msg;
-        for (char& c : msg) {
-            if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) {
-                c = '?';
-            }
-        }
-        throw_input_error(file_name + ":" + std::to_string(e.mark.line + 1) + ":" +
-                              std::to_string(e.mark.column + 1),
-                          "", "YAML syntax error: " + msg);
-    }
+    const YAML::Node root = parse_yaml_document(text, file_name);
     const YamlReader reader(file_name);
     if (!root || root.IsNull())
         throw_input_error(file_name, "", "empty calibration file");
