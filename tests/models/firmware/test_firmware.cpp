@@ -68,6 +68,7 @@ struct Bench {
     std::unique_ptr<Board> board;
     std::unique_ptr<RangingFirmware> fw;
     std::vector<FrameResult> results;
+    std::vector<uint64_t> task_cycles;  // the task's cpu + stall cycles at each publication
     double wall_s = 0;
 
     Bench(uint64_t frames, unsigned ring, bool keep_maps) {
@@ -83,8 +84,11 @@ struct Bench {
         g.cx_left = g.cx_right = 180;
         g.cy = 144;
         g.baseline_mm = 100;
-        fw = std::make_unique<RangingFirmware>(
-            *board, cfg, fc, g, [this](const FrameResult& r) { results.push_back(r); });
+        fw = std::make_unique<RangingFirmware>(*board, cfg, fc, g, [this](const FrameResult& r) {
+            results.push_back(r);
+            const ContextStats& st = fw->task().stats();
+            task_cycles.push_back(st.cpu_cycles + st.stall_cycles);
+        });
     }
     // The right camera is 10 ms late; leave room for the last pair's ranging.
     void run(uint64_t frames) {
@@ -194,6 +198,13 @@ TEST(Firmware, TsukubaThroughTheWholePathMatchesTheNativePipelineWithoutRacesInA
         EXPECT_LE(r.capture_time[1], r.start_time);
         EXPECT_NEAR((r.end_time - r.start_time).to_seconds() * 1e3, r.ranging_ms, 1e-4);
     }
+    // Between two publications the task spent exactly the next frame's charged kernel cycles
+    // on the CPU (its SEM and switch costs are overhead cycles, the ISRs are other threads).
+    ASSERT_EQ(b.task_cycles.size(), b.results.size());
+    for (size_t i = 1; i < b.results.size(); ++i)
+        EXPECT_EQ(b.task_cycles[i] - b.task_cycles[i - 1],
+                  static_cast<uint64_t>(b.results[i].charged_cycles))
+            << i;
     for (const OwnershipInterval& o : fw.ownership())
         EXPECT_LT(o.begin, o.end);
 }
