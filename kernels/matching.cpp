@@ -407,6 +407,376 @@ MatchStats match_fast(const cv::Mat& ref, const cv::Mat& other, const cv::Mat& m
     return stats;
 }
 
+#if defined(__SSE2__)
+// The pipeline's case (15-bit sums, both views) with the winner selection vectorised across
+// pixels instead of across disparities. The sweep is match_fast's (column slide, then window
+// slide along x, disparity as the unit-stride lane) on rows padded to a multiple of 8
+// disparities; every 8 columns the 8 window-sum vectors are transposed (8 x 8 int16) into a
+// disparity-major row table vt[k * stride + x]. In that layout both views read contiguous
+// lanes: the left view at x..x+7 reads vt[k][x..x+7], the right view at xr..xr+7 reads the
+// diagonal vt[k][xr + min + k ..] (one unaligned load per disparity). The selection runs a
+// minimum over k on 8 pixels at once, then the first index holding it and the count of costs
+// above the uniqueness limit in a second pass over the same (L1-resident) costs; the
+// neighbours of the minimum and the sub-pixel fit are settled per pixel. Same decisions as
+// choose_disparity, lane by lane (tests: fast == reference, both == separate).
+namespace both_sse2 {
+
+struct Lanes {
+    alignas(16) int16_t min[8];
+    alignas(16) int16_t idx[8];
+    alignas(16) int16_t gt[8];
+    alignas(16) int16_t lim[8];
+};
+
+// Costs of 8 pixels at disparity index k: base + k * step. kmax[l] is lane l's last valid
+// index (costs beyond it are padding and count as the largest value); 0..klo is valid in every
+// lane, klo < khi only near the borders.
+inline void select8(const int16_t* base, ptrdiff_t step, int klo, int khi, const int16_t* kmax,
+                    int uniqueness_pct, Lanes& out) {
+    const __m128i big = _mm_set1_epi16(std::numeric_limits<int16_t>::max());
+    const __m128i one = _mm_set1_epi16(1);
+    const __m128i zero = _mm_setzero_si128();
+    const __m128i kmaxv = _mm_loadu_si128(reinterpret_cast<const __m128i*>(kmax));
+    // Pass 1: the minimum of each lane.
+    __m128i mn0 = big;
+    __m128i mn1 = big;
+    const int16_t* q = base;
+    int k = 0;
+    for (; k + 1 <= klo; k += 2, q += 2 * step) {
+        mn0 = _mm_min_epi16(mn0, _mm_loadu_si128(reinterpret_cast<const __m128i*>(q)));
+        mn1 = _mm_min_epi16(mn1, _mm_loadu_si128(reinterpret_cast<const __m128i*>(q + step)));
+    }
+    for (; k <= klo; ++k, q += step)
+        mn0 = _mm_min_epi16(mn0, _mm_loadu_si128(reinterpret_cast<const __m128i*>(q)));
+    __m128i mn = _mm_min_epi16(mn0, mn1);
+    __m128i kv = _mm_set1_epi16(static_cast<int16_t>(k));
+    for (; k <= khi; ++k, q += step) {
+        const __m128i raw = _mm_loadu_si128(reinterpret_cast<const __m128i*>(q));
+        const __m128i invalid = _mm_cmpgt_epi16(kv, kmaxv);
+        mn = _mm_min_epi16(
+            mn, _mm_or_si128(_mm_and_si128(invalid, big), _mm_andnot_si128(invalid, raw)));
+        kv = _mm_add_epi16(kv, one);
+    }
+    _mm_store_si128(reinterpret_cast<__m128i*>(out.min), mn);
+    // Pass 2: the first index holding the minimum (idx counts the indices before the first
+    // equality) and, for the uniqueness test, how many of 0..khi are above the limit (padding
+    // counts as above).
+    alignas(16) int16_t lim[8];
+    for (int l = 0; l < 8; ++l) {
+        const int64_t limit =
+            static_cast<int64_t>(out.min[l]) * (100 + std::max(0, uniqueness_pct)) / 100;
+        lim[l] = static_cast<int16_t>(std::min<int64_t>(limit, 32767));
+        out.lim[l] = lim[l];
+    }
+    const __m128i limv = _mm_load_si128(reinterpret_cast<const __m128i*>(lim));
+    __m128i gt = zero;
+    __m128i seen = zero;
+    __m128i idx = zero;
+    q = base;
+    k = 0;
+    for (; k <= klo; ++k, q += step) {
+        const __m128i c = _mm_loadu_si128(reinterpret_cast<const __m128i*>(q));
+        gt = _mm_sub_epi16(gt, _mm_cmpgt_epi16(c, limv));
+        seen = _mm_or_si128(seen, _mm_cmpeq_epi16(c, mn));
+        idx = _mm_sub_epi16(idx, _mm_cmpeq_epi16(seen, zero));
+    }
+    kv = _mm_set1_epi16(static_cast<int16_t>(k));
+    for (; k <= khi; ++k, q += step) {
+        const __m128i raw = _mm_loadu_si128(reinterpret_cast<const __m128i*>(q));
+        const __m128i invalid = _mm_cmpgt_epi16(kv, kmaxv);
+        gt = _mm_sub_epi16(gt, _mm_or_si128(_mm_cmpgt_epi16(raw, limv), invalid));
+        // A padding lane never counts as the minimum (a real index always holds it first).
+        seen = _mm_or_si128(seen, _mm_andnot_si128(invalid, _mm_cmpeq_epi16(raw, mn)));
+        idx = _mm_sub_epi16(idx, _mm_cmpeq_epi16(seen, zero));
+        kv = _mm_add_epi16(kv, one);
+    }
+    _mm_store_si128(reinterpret_cast<__m128i*>(out.idx), idx);
+    _mm_store_si128(reinterpret_cast<__m128i*>(out.gt), gt);
+}
+
+// One row down for one column, dp a multiple of 8.
+inline void slide_column(int16_t* __restrict cs, const uint8_t* __restrict bi,
+                         const uint8_t* __restrict bo, uint8_t ai, uint8_t ao, int dp) {
+    const __m128i va = _mm_set1_epi8(static_cast<char>(ai));
+    const __m128i vo = _mm_set1_epi8(static_cast<char>(ao));
+    const __m128i zero = _mm_setzero_si128();
+    int k = 0;
+    for (; k + 16 <= dp; k += 16) {
+        const __m128i b1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(bi + k));
+        const __m128i b2 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(bo + k));
+        const __m128i d1 = _mm_or_si128(_mm_subs_epu8(va, b1), _mm_subs_epu8(b1, va));
+        const __m128i d2 = _mm_or_si128(_mm_subs_epu8(vo, b2), _mm_subs_epu8(b2, vo));
+        __m128i* c = reinterpret_cast<__m128i*>(cs + k);
+        __m128i c0 = _mm_loadu_si128(c);
+        __m128i c1 = _mm_loadu_si128(c + 1);
+        c0 = _mm_sub_epi16(_mm_add_epi16(c0, _mm_unpacklo_epi8(d1, zero)),
+                           _mm_unpacklo_epi8(d2, zero));
+        c1 = _mm_sub_epi16(_mm_add_epi16(c1, _mm_unpackhi_epi8(d1, zero)),
+                           _mm_unpackhi_epi8(d2, zero));
+        _mm_storeu_si128(c, c0);
+        _mm_storeu_si128(c + 1, c1);
+    }
+    if (k < dp) {
+        const __m128i b1 = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(bi + k));
+        const __m128i b2 = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(bo + k));
+        const __m128i d1 = _mm_or_si128(_mm_subs_epu8(va, b1), _mm_subs_epu8(b1, va));
+        const __m128i d2 = _mm_or_si128(_mm_subs_epu8(vo, b2), _mm_subs_epu8(b2, vo));
+        __m128i* c = reinterpret_cast<__m128i*>(cs + k);
+        const __m128i c0 = _mm_loadu_si128(c);
+        _mm_storeu_si128(c, _mm_sub_epi16(_mm_add_epi16(c0, _mm_unpacklo_epi8(d1, zero)),
+                                          _mm_unpacklo_epi8(d2, zero)));
+    }
+}
+
+// rows[l] (8 int16 each, l = 0..7) -> out[j * stride] (8 int16 each, j = 0..7).
+inline void transpose8(const int16_t* rows, ptrdiff_t row_step, int16_t* out, ptrdiff_t stride) {
+    __m128i r[8];
+    for (int l = 0; l < 8; ++l)
+        r[l] = _mm_loadu_si128(reinterpret_cast<const __m128i*>(rows + l * row_step));
+    const __m128i t0 = _mm_unpacklo_epi16(r[0], r[1]);
+    const __m128i t1 = _mm_unpackhi_epi16(r[0], r[1]);
+    const __m128i t2 = _mm_unpacklo_epi16(r[2], r[3]);
+    const __m128i t3 = _mm_unpackhi_epi16(r[2], r[3]);
+    const __m128i t4 = _mm_unpacklo_epi16(r[4], r[5]);
+    const __m128i t5 = _mm_unpackhi_epi16(r[4], r[5]);
+    const __m128i t6 = _mm_unpacklo_epi16(r[6], r[7]);
+    const __m128i t7 = _mm_unpackhi_epi16(r[6], r[7]);
+    const __m128i u0 = _mm_unpacklo_epi32(t0, t2);
+    const __m128i u1 = _mm_unpackhi_epi32(t0, t2);
+    const __m128i u2 = _mm_unpacklo_epi32(t1, t3);
+    const __m128i u3 = _mm_unpackhi_epi32(t1, t3);
+    const __m128i u4 = _mm_unpacklo_epi32(t4, t6);
+    const __m128i u5 = _mm_unpackhi_epi32(t4, t6);
+    const __m128i u6 = _mm_unpacklo_epi32(t5, t7);
+    const __m128i u7 = _mm_unpackhi_epi32(t5, t7);
+    const __m128i o[8] = {_mm_unpacklo_epi64(u0, u4), _mm_unpackhi_epi64(u0, u4),
+                          _mm_unpacklo_epi64(u1, u5), _mm_unpackhi_epi64(u1, u5),
+                          _mm_unpacklo_epi64(u2, u6), _mm_unpackhi_epi64(u2, u6),
+                          _mm_unpacklo_epi64(u3, u7), _mm_unpackhi_epi64(u3, u7)};
+    for (int j = 0; j < 8; ++j)
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(out + j * stride), o[j]);
+}
+
+// std::lround for a disparity d >= 0 (below 2^23), without the libm call: the fraction
+// d - trunc(d) is exact in float, and halves round away from zero as lround does.
+inline int round_half_away(float d) {
+    const int t = static_cast<int>(d);
+    return t + (d - static_cast<float>(t) >= 0.5f ? 1 : 0);
+}
+
+struct Scratch {
+    std::vector<uint8_t> padded;
+    std::vector<int16_t> colsum;
+    std::vector<int16_t> block;
+    std::vector<int16_t> vt;
+    std::vector<uint8_t> wanted;
+    std::vector<uint8_t> all;
+};
+
+MatchStats match(const cv::Mat& ref, const cv::Mat& other, const cv::Mat& mask,
+                 const MatchParams& p, cv::Mat& disparity, cv::Mat& right_disparity,
+                 MatchStats& right_stats) {
+    MatchStats stats;
+    const int w = ref.cols;
+    const int h = ref.rows;
+    const int r = p.window / 2;
+    if (w < p.window || h < p.window)
+        return stats;
+    const int nd = p.max_disparity - p.min_disparity + 1;
+    const int dp = (nd + 7) / 8 * 8;
+    const int lp = w + p.max_disparity + dp + 16;
+    const int ring = p.window + 1;
+    // Scratch kept per thread between calls (no fresh pages per frame); all of it is
+    // re-initialised here.
+    thread_local Scratch scratch;
+    std::vector<uint8_t>& padded = scratch.padded;
+    padded.assign(static_cast<size_t>(ring) * lp, 0);
+    auto padded_row = [&](int y) { return padded.data() + static_cast<size_t>(y % ring) * lp; };
+    auto load_row = [&](int y) {
+        const uint8_t* src = other.ptr<uint8_t>(y);
+        uint8_t* dst = padded_row(y);
+        for (int j = 0; j < w; ++j)
+            dst[j] = src[w - 1 - j];
+    };
+    // Reversed right row: the right pixel at disparity min + k for left column x is
+    // row[w - 1 - x + min + k].
+    auto offset = [&](int x) { return w - 1 - x + p.min_disparity; };
+
+    std::vector<int16_t>& colsum = scratch.colsum;
+    colsum.assign(static_cast<size_t>(w) * dp, 0);
+    // Window sums of the current 8-column block, x-major (8 x dp).
+    std::vector<int16_t>& block = scratch.block;
+    block.assign(static_cast<size_t>(8) * dp, 0);
+    // Disparity-major table of the row: vt[k * vs + x]; wide enough for the right view's
+    // diagonal reads of padding lanes.
+    const ptrdiff_t vs = (w + p.max_disparity + 16 + 7) / 8 * 8;
+    std::vector<int16_t>& vt = scratch.vt;
+    vt.assign(static_cast<size_t>(dp) * vs + 8, 0);
+    std::vector<uint8_t>& wanted = scratch.wanted;
+    wanted.assign(w + 8, 0);
+    for (int row = 0; row < p.window; ++row) {
+        const uint8_t* a = ref.ptr<uint8_t>(row);
+        load_row(row);
+        const uint8_t* prow = padded_row(row);
+        for (int x = 0; x < w; ++x) {
+            const uint8_t av = a[x];
+            const uint8_t* b = prow + offset(x);
+            int16_t* cs = colsum.data() + static_cast<size_t>(x) * dp;
+            for (int k = 0; k < dp; ++k)
+                cs[k] = static_cast<int16_t>(cs[k] + absdiff(av, b[k]));
+        }
+    }
+
+    const int xs0 = r;          // first column with a window
+    const int xs1 = w - 1 - r;  // last
+    alignas(16) int16_t kmax[8];
+    Lanes lanes;
+    // Selection over the 8-column block starting at x0 (a multiple of 8) for one view;
+    // active(x) says whether lane x searches, n(x) its number of disparities.
+    auto run_view = [&](int x0, bool right_view, const uint8_t* active, float* out,
+                        MatchStats& st) {
+        int klo = nd - 1;
+        int khi = 0;
+        bool any = false;
+        for (int l = 0; l < 8; ++l) {
+            const int x = x0 + l;
+            int n = 0;
+            if (x >= xs0 && x <= xs1 && active[x] != 0) {
+                n = range_count(x, w, r, p,
+                                right_view ? MatchReference::kRight : MatchReference::kLeft);
+            }
+            if (n <= 0) {
+                kmax[l] = static_cast<int16_t>(nd - 1);  // result unused
+                continue;
+            }
+            any = true;
+            kmax[l] = static_cast<int16_t>(n - 1);
+            klo = std::min(klo, n - 1);
+            khi = std::max(khi, n - 1);
+        }
+        if (!any)
+            return;
+        const int16_t* base = vt.data() + x0 + (right_view ? p.min_disparity : 0);
+        const ptrdiff_t step = right_view ? vs + 1 : vs;
+        select8(base, step, klo, khi, kmax, p.uniqueness_pct, lanes);
+        for (int l = 0; l < 8; ++l) {
+            const int x = x0 + l;
+            if (x < xs0 || x > xs1 || active[x] == 0)
+                continue;
+            const int n = range_count(x, w, r, p,
+                                      right_view ? MatchReference::kRight : MatchReference::kLeft);
+            if (n <= 0)
+                continue;
+            ++st.searches;
+            const int best = lanes.idx[l];
+            const int16_t m = lanes.min[l];
+            auto cost = [&](int k) { return base[l + k * step]; };
+            if (p.uniqueness_pct > 0) {
+                const int16_t lim = lanes.lim[l];
+                int close = khi + 1 - lanes.gt[l];
+                for (int k = std::max(0, best - 1); k <= std::min(n - 1, best + 1); ++k)
+                    close -= cost(k) <= lim ? 1 : 0;
+                if (close > 0)
+                    continue;
+            }
+            float d = static_cast<float>(p.min_disparity + best);
+            if (p.subpixel && best > 0 && best < n - 1)
+                d += parabola_offset(cost(best - 1), m, cost(best + 1));
+            ++st.matches;
+            out[x] = d;
+        }
+    };
+
+    std::vector<uint8_t>& all = scratch.all;
+    all.assign(w + 8, 1);
+    for (int y = r; y < h - r; ++y) {
+        const bool slide = y > r;
+        const uint8_t* a_in = slide ? ref.ptr<uint8_t>(y + r) : nullptr;
+        const uint8_t* a_out = slide ? ref.ptr<uint8_t>(y - r - 1) : nullptr;
+        if (slide)
+            load_row(y + r);
+        const uint8_t* p_in = padded_row(y + r);
+        const uint8_t* p_out = slide ? padded_row(y - r - 1) : nullptr;
+        auto slide_to = [&](int x) {
+            if (slide) {
+                slide_column(colsum.data() + static_cast<size_t>(x) * dp, p_in + offset(x),
+                             p_out + offset(x), a_in[x], a_out[x], dp);
+            }
+        };
+        const uint8_t* m = mask.empty() ? all.data() : mask.ptr<uint8_t>(y);
+        bool row_wanted = false;
+        for (int x = xs0; x <= xs1 && !row_wanted; ++x)
+            row_wanted = m[x] != 0;
+        if (!row_wanted) {
+            for (int x = 0; x < w; ++x)
+                slide_to(x);
+            continue;
+        }
+        for (int x = 0; x <= xs0 + r; ++x)
+            slide_to(x);
+        auto flush = [&](int x) {  // block of x is complete
+            const int x0 = x & ~7;
+            for (int kb = 0; kb < dp; kb += 8)
+                transpose8(block.data() + kb, dp, vt.data() + static_cast<size_t>(kb) * vs + x0,
+                           vs);
+        };
+        {
+            int16_t* b0 = block.data() + static_cast<size_t>(xs0 & 7) * dp;
+            std::fill(b0, b0 + dp, int16_t{0});
+            for (int x = xs0 - r; x <= xs0 + r; ++x) {
+                const int16_t* cs = colsum.data() + static_cast<size_t>(x) * dp;
+                for (int k = 0; k < dp; ++k)
+                    b0[k] = static_cast<int16_t>(b0[k] + cs[k]);
+            }
+            if ((xs0 & 7) == 7 || xs0 == xs1)
+                flush(xs0);
+        }
+        for (int x = xs0 + 1; x <= xs1; ++x) {
+            slide_to(x + r);
+            const int16_t* prev = block.data() + static_cast<size_t>((x - 1) & 7) * dp;
+            int16_t* box = block.data() + static_cast<size_t>(x & 7) * dp;
+            const int16_t* cs_in = colsum.data() + static_cast<size_t>(x + r) * dp;
+            const int16_t* cs_out = colsum.data() + static_cast<size_t>(x - r - 1) * dp;
+            for (int k = 0; k < dp; k += 8) {
+                const __m128i v = _mm_sub_epi16(
+                    _mm_add_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(prev + k)),
+                                  _mm_loadu_si128(reinterpret_cast<const __m128i*>(cs_in + k))),
+                    _mm_loadu_si128(reinterpret_cast<const __m128i*>(cs_out + k)));
+                _mm_storeu_si128(reinterpret_cast<__m128i*>(box + k), v);
+            }
+            if ((x & 7) == 7 || x == xs1)
+                flush(x);
+        }
+        for (int x = xs1 + r + 1; x < w; ++x)
+            slide_to(x);
+
+        float* out = disparity.ptr<float>(y);
+        for (int x0 = xs0 & ~7; x0 <= xs1; x0 += 8)
+            run_view(x0, false, m, out, stats);
+        // Right view where the left-right check will read (left_right_lookup_mask).
+        std::fill(wanted.begin(), wanted.end(), uint8_t{0});
+        bool any_right = false;
+        for (int x = xs0; x <= xs1; ++x) {
+            if (out[x] < 0)
+                continue;
+            const int xr = x - round_half_away(out[x]);
+            if (xr >= 0 && xr < w) {
+                wanted[xr] = 1;
+                any_right = true;
+            }
+        }
+        if (!any_right)
+            continue;
+        float* rout = right_disparity.ptr<float>(y);
+        for (int x0 = xs0 & ~7; x0 <= xs1; x0 += 8)
+            run_view(x0, true, wanted.data(), rout, right_stats);
+    }
+    return stats;
+}
+
+}  // namespace both_sse2
+#endif
+
 // The narrowest sum type that holds every window SAD of these images: 15-bit sums run the
 // signed SSE2 path, 16-bit the generic one, wider windows 32 bits.
 enum class SumWidth { k15, k16, k32 };
@@ -466,8 +836,14 @@ MatchStats match_sad_both(const cv::Mat& left, const cv::Mat& right, const cv::M
     MatchStats local;
     MatchStats* rs = right_stats != nullptr ? right_stats : &local;
     *rs = MatchStats{};
-    return match_dispatch(sum_width(left, right, params.window), left, right, mask, params,
-                          MatchReference::kLeft, left_disparity, nullptr, &right_disparity, rs);
+    const SumWidth width = sum_width(left, right, params.window);
+#if defined(__SSE2__)
+    if (width == SumWidth::k15 && params.max_disparity - params.min_disparity < 4096) {
+        return both_sse2::match(left, right, mask, params, left_disparity, right_disparity, *rs);
+    }
+#endif
+    return match_dispatch(width, left, right, mask, params, MatchReference::kLeft, left_disparity,
+                          nullptr, &right_disparity, rs);
 }
 
 MatchStats match_sad_reference(const cv::Mat& left, const cv::Mat& right, const cv::Mat& mask,

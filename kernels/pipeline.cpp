@@ -33,6 +33,24 @@ private:
     std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
+// The frame's intermediate images that are not part of PipelineResult, kept per thread from one
+// call to the next: a fresh 384x288 float map costs ~110 page faults on first touch, and
+// allocating ~3 MB of fresh images per frame cost more CPU time than the matching itself
+// (docs/accuracy.md). Each is fully rewritten by its stage before it is read.
+struct FrameScratch {
+    cv::Mat right_filtered;
+    cv::Mat left_match;
+    cv::Mat right_match;
+    cv::Mat magnitude;
+    cv::Mat direction;
+    cv::Mat right_disparity;
+};
+
+FrameScratch& frame_scratch() {
+    thread_local FrameScratch scratch;
+    return scratch;
+}
+
 }  // namespace
 
 void validate_pipeline_params(const PipelineParams& p, int width, int height) {
@@ -144,19 +162,20 @@ PipelineResult run_pipeline(const cv::Mat& left, const cv::Mat& right,
 
     const GaussianKernel kernel = make_gaussian_kernel(params.gauss_size, params.gauss_sigma);
     work.gauss_taps = static_cast<int>(kernel.taps.size());
-    cv::Mat right_filtered;
+    FrameScratch& scratch = frame_scratch();
+    cv::Mat& right_filtered = scratch.right_filtered;
     gaussian_blur(left, result.left_filtered, kernel);
     gaussian_blur(right, right_filtered, kernel);
     clock.lap("gaussian");
 
-    cv::Mat left_match;
-    cv::Mat right_match;
+    cv::Mat& left_match = scratch.left_match;
+    cv::Mat& right_match = scratch.right_match;
     pipeline_prefilter(result.left_filtered, params, left_match);
     pipeline_prefilter(right_filtered, params, right_match);
     clock.lap("prefilter");
 
-    cv::Mat magnitude;
-    cv::Mat direction;
+    cv::Mat& magnitude = scratch.magnitude;
+    cv::Mat& direction = scratch.direction;
     sobel_8dir(result.left_filtered, magnitude, direction);
     clock.lap("sobel");
 
@@ -169,7 +188,7 @@ PipelineResult run_pipeline(const cv::Mat& left, const cv::Mat& right,
     // filter, so the result equals running match_sad(kRight) after the filter.
     const MatchParams match = pipeline_match_params(params);
     const cv::Mat search_mask = params.dense ? cv::Mat() : result.feature_mask;
-    cv::Mat right_disparity;
+    cv::Mat& right_disparity = scratch.right_disparity;
     MatchStats right_stats;
     const bool lr = params.lr_max_diff >= 0;
     const MatchStats left_stats =

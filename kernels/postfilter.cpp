@@ -89,7 +89,11 @@ ConfidenceStats confidence_filter(const cv::Mat& grey, const cv::Mat& disparity,
             out(tile).setTo(kNoDisparity);
         }
     }
-    stats.survivors = cv::countNonZero(out >= 0.0f);
+    for (int y = 0; y < out.rows; ++y) {
+        const float* d = out.ptr<float>(y);
+        for (int x = 0; x < out.cols; ++x)
+            stats.survivors += has_value(d[x]) ? 1 : 0;
+    }
     return stats;
 }
 

@@ -147,6 +147,55 @@ TEST(Matching, BothViewsInOneSweepEqualSeparateSearches) {
     EXPECT_GT(ls.matches, 1000);
 }
 
+TEST(Matching, BothViewsEqualSeparateSearchesAcrossParameters) {
+    // The fused sweep's SSE2 path (15-bit sums) selects 8 pixels at a time from a
+    // disparity-major table: widths that end mid-block, ranges that are not a multiple of 8,
+    // min_disparity > 0, the border-clipped ranges, uniqueness and sub-pixel on and off.
+    struct Case {
+        int w, h, window, min_d, max_d, uniq;
+        bool subpixel;
+        double share;
+    };
+    const Case cases[] = {{77, 31, 5, 0, 12, 15, true, 1.0},
+                          {93, 29, 7, 3, 30, 0, false, 0.5},
+                          {61, 20, 3, 0, 47, 25, true, 0.8},
+                          {120, 24, 9, 5, 5, 15, true, 1.0},
+                          {101, 27, 5, 2, 64, 40, true, 0.7}};
+    uint32_t seed = 20;
+    for (const Case& c : cases) {
+        SCOPED_TRACE(testing::Message() << c.w << "x" << c.h << " window " << c.window << " "
+                                        << c.min_d << ".." << c.max_d);
+        // Values 0..(32767 / window^2) keep the sums in 15 bits.
+        const int top = std::min(255, 32767 / (c.window * c.window));
+        const cv::Mat l = random_image(c.w, c.h, top, seed++);
+        const cv::Mat r = random_image(c.w, c.h, top, seed++);
+        const cv::Mat mask = c.share >= 1.0 ? cv::Mat() : random_mask(c.w, c.h, c.share, seed++);
+        MatchParams p;
+        p.window = c.window;
+        p.min_disparity = c.min_d;
+        p.max_disparity = c.max_d;
+        p.uniqueness_pct = c.uniq;
+        p.subpixel = c.subpixel;
+        cv::Mat both_l, both_r, sep_l, sep_r, ref_l, ref_r;
+        MatchStats right_stats;
+        const MatchStats ls = match_sad_both(l, r, mask, p, both_l, both_r, &right_stats);
+        const MatchStats ss = match_sad(l, r, mask, p, MatchReference::kLeft, sep_l);
+        const MatchStats rs =
+            match_sad(l, r, left_right_lookup_mask(sep_l), p, MatchReference::kRight, sep_r);
+        match_sad_reference(l, r, mask, p, MatchReference::kLeft, ref_l);
+        match_sad_reference(l, r, left_right_lookup_mask(ref_l), p, MatchReference::kRight, ref_r);
+        expect_same_map(both_l, sep_l);
+        expect_same_map(both_r, sep_r);
+        expect_same_map(both_l, ref_l);
+        expect_same_map(both_r, ref_r);
+        EXPECT_EQ(ls.searches, ss.searches);
+        EXPECT_EQ(ls.matches, ss.matches);
+        EXPECT_EQ(right_stats.searches, rs.searches);
+        EXPECT_EQ(right_stats.matches, rs.matches);
+        EXPECT_GT(right_stats.matches, 0);
+    }
+}
+
 TEST(Matching, PureShiftIsFoundExactly) {
     // R(x, y) = L(x + 7, y): every left pixel with a full search range must find d = 7 with
     // a zero cost, and every right pixel (R(x) = L(x + 7)) too.
