@@ -7,6 +7,7 @@ Command add_range_command(CLI::App& app);
 Command add_calibrate_command(CLI::App& app);
 Command add_evaluate_command(CLI::App& app);
 Command add_costmodel_command(CLI::App& app);
+Command add_render_simple_command(CLI::App& app);
 
 std::vector<Command> add_all_commands(CLI::App& app) {
     std::vector<Command> commands;
@@ -15,6 +16,7 @@ std::vector<Command> add_all_commands(CLI::App& app) {
     commands.push_back(add_calibrate_command(app));
     commands.push_back(add_evaluate_command(app));
     commands.push_back(add_costmodel_command(app));
+    commands.push_back(add_render_simple_command(app));
     return commands;
 }
 

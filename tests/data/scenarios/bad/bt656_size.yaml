@@ -1,0 +1,3 @@
+name: bad
+frames:
+  bt656: {left: ../../calib/good.yaml, right: ../../calib/good.yaml}

@@ -1,0 +1,7 @@
+name: bad
+frames:
+  pairs:
+    - {left: ../../middlebury2001/tsukuba/imL.png, right: ../../middlebury2001/tsukuba/imR.png}
+  repeat: 2
+faults:
+  - {type: frame_drop, camera: left, frame: 9}

@@ -1,0 +1,4 @@
+name: bad
+frames:
+  left_glob: 'nothing_*.png'
+  right_glob: 'nothing_*.png'

@@ -1,0 +1,7 @@
+name: bad
+frames:
+  pairs:
+    - {left: ../../middlebury2001/tsukuba/imL.png, right: ../../middlebury2001/tsukuba/imR.png}
+  repeat: 2
+ground_truth:
+  disparity: {file: ../../middlebury2001/tsukuba/groundtruth.png, scale: 0}

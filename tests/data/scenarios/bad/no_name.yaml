@@ -1,0 +1,4 @@
+frames:
+  pairs:
+    - {left: ../../middlebury2001/tsukuba/imL.png, right: ../../middlebury2001/tsukuba/imR.png}
+  repeat: 2

@@ -1,0 +1,4 @@
+name: bad
+frames:
+  pairs:
+    - {left: nothere.png, right: ../../middlebury2001/tsukuba/imR.png}

@@ -1,0 +1,4 @@
+name: bad
+frames:
+  pairs:
+    - {left: ../../middlebury2001/tsukuba/imL.png, right: ../../middlebury2001/venus/imR.png}

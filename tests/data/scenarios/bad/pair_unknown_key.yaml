@@ -1,0 +1,4 @@
+name: bad
+frames:
+  pairs:
+    - {lft: a.png, right: b.png}

@@ -1,0 +1,3 @@
+name: bad
+frames:
+  pairs: []
