@@ -638,6 +638,7 @@ MatchStats match(const cv::Mat& ref, const cv::Mat& other, const cv::Mat& mask,
         int klo = nd - 1;
         int khi = 0;
         bool any = false;
+        int lane_n[8];
         for (int l = 0; l < 8; ++l) {
             const int x = x0 + l;
             int n = 0;
@@ -645,6 +646,7 @@ MatchStats match(const cv::Mat& ref, const cv::Mat& other, const cv::Mat& mask,
                 n = range_count(x, w, r, p,
                                 right_view ? MatchReference::kRight : MatchReference::kLeft);
             }
+            lane_n[l] = n;
             if (n <= 0) {
                 kmax[l] = static_cast<int16_t>(nd - 1);  // result unused
                 continue;
@@ -660,13 +662,10 @@ MatchStats match(const cv::Mat& ref, const cv::Mat& other, const cv::Mat& mask,
         const ptrdiff_t step = right_view ? vs + 1 : vs;
         select8(base, step, klo, khi, kmax, p.uniqueness_pct, lanes);
         for (int l = 0; l < 8; ++l) {
-            const int x = x0 + l;
-            if (x < xs0 || x > xs1 || active[x] == 0)
-                continue;
-            const int n = range_count(x, w, r, p,
-                                      right_view ? MatchReference::kRight : MatchReference::kLeft);
+            const int n = lane_n[l];  // 0 where the lane does not search
             if (n <= 0)
                 continue;
+            const int x = x0 + l;
             ++st.searches;
             const int best = lanes.idx[l];
             const int16_t m = lanes.min[l];
