@@ -128,7 +128,7 @@ private:
     cv::Size image_size(const YAML::Node& node, const std::string& field,
                         const std::string& path) const {
         try {
-            return load_grey_image(path, field).size();
+            return load_grey_image(path, "").size();
         } catch (const InputError& e) {
             r_.fail(node, field, e.what());
         }
@@ -432,7 +432,12 @@ private:
         r_.check_keys_suggest(node, "traffic", {"file", "priority"});
         const YAML::Node file = r_.required(node, "traffic", "file");
         const std::string path = existing_file(file, "traffic.file");
-        s_.traffic.requests = parse_traffic_csv(read_text_file(path), path);
+        try {
+            s_.traffic.requests = parse_traffic_csv(read_text_file(path), path);
+        } catch (const InputError& e) {
+            // The CSV error names its own line; prefix where the scenario named the file.
+            r_.fail(file, "traffic.file", e.what());
+        }
         s_.traffic.file = path;
         if (node["priority"]) {
             const std::string p = r_.choice(node["priority"], "traffic.priority", kPriorities);

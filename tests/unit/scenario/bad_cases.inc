@@ -10,7 +10,7 @@
     {"pair_missing_file.yaml", "frames.pairs[0].left: file not found"},
     {"pair_unknown_key.yaml", "frames.pairs[0].lft: unknown field; did you mean 'left'?"},
     {"pair_size_mismatch.yaml", "frames.pairs[0].right: image is 434x383"},
-    {"pair_not_image.yaml", "frames.pairs[0].left:"},
+    {"pair_not_image.yaml", "frames.pairs[0].left: "},
     {"glob_no_match.yaml", "frames.left_glob: no file matches"},
     {"glob_count_mismatch.yaml", "frames.right_glob: matches 1 files, left_glob 2"},
     {"repeat_zero.yaml", "frames.repeat: expected an integer in [1, 1000000], got 0"},

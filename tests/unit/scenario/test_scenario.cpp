@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdlib>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -94,6 +96,9 @@ TEST(BadScenarios, EachFailsWithItsMessage) {
         } catch (const std::exception& e) {
             message = std::string("(not an InputError) ") + e.what();
         }
+        // DM642_PRINT_MESSAGES=1 lists them, for docs/scenario-format.md.
+        if (std::getenv("DM642_PRINT_MESSAGES"))
+            std::cout << message << "\n";
         EXPECT_NE(message.find(c.fragment), std::string::npos)
             << c.file << ": got: " << message << "\nexpected fragment: " << c.fragment;
         // One line that names the file it is about (the scenario, or a file it names).
@@ -107,6 +112,12 @@ TEST(BadScenarios, ErrorsNameLineAndColumn) {
     EXPECT_NE(m.find("fault_port.yaml:7:30:"), std::string::npos) << m;
     const std::string u = error_of(kData + "/scenarios/bad/unknown_top.yaml");
     EXPECT_NE(u.find("unknown_top.yaml:6:1: expects"), std::string::npos) << u;
+    // A CSV error keeps its own line and is located where the scenario names the file.
+    const std::string t = error_of(kData + "/scenarios/bad/traffic_bad_line.yaml");
+    EXPECT_NE(t.find("traffic_bad_line.yaml:6:17: traffic.file: "), std::string::npos) << t;
+    EXPECT_NE(t.find("traffic_bad.csv:4: dir:"), std::string::npos) << t;
+    const std::string i = error_of(kData + "/scenarios/bad/pair_not_image.yaml");
+    EXPECT_NE(i.find("README.md: cannot decode"), std::string::npos) << i;
 }
 
 TEST(BadScenarios, MissingScenarioFile) {
