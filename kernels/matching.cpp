@@ -564,6 +564,19 @@ inline int round_half_away(float d) {
     return t + (d - static_cast<float>(t) >= 0.5f ? 1 : 0);
 }
 
+// parabola_offset for 15-bit costs, bit for bit: the numerator (|.| < 2^15) and the
+// denominator (< 2^18) are exact in float, so the float division is the correctly rounded
+// quotient; parabola_offset rounds it to double and then to float, which gives the same float
+// because a quotient of such integers is never within half a double ulp (2^-53 relative) of a
+// float rounding midpoint (2^-43 relative at the least) without being one. Single-precision
+// division has about half the latency.
+inline float parabola_offset_15bit(int c_minus, int c0, int c_plus) {
+    const int denom = c_minus - 2 * c0 + c_plus;
+    if (denom <= 0 || c_minus < c0 || c_plus < c0)
+        return 0.0f;
+    return static_cast<float>(c_minus - c_plus) / static_cast<float>(2 * denom);
+}
+
 struct Scratch {
     std::vector<uint8_t> padded;
     std::vector<int16_t> colsum;
@@ -680,7 +693,7 @@ MatchStats match(const cv::Mat& ref, const cv::Mat& other, const cv::Mat& mask,
             }
             float d = static_cast<float>(p.min_disparity + best);
             if (p.subpixel && best > 0 && best < n - 1)
-                d += parabola_offset(cost(best - 1), m, cost(best + 1));
+                d += parabola_offset_15bit(cost(best - 1), m, cost(best + 1));
             ++st.matches;
             out[x] = d;
         }
