@@ -69,10 +69,14 @@ void YamlReader::check_keys(const YAML::Node& map, const std::string& field,
 
 void YamlReader::check_keys_suggest(const YAML::Node& map, const std::string& field,
                                     const std::set<std::string>& allowed) const {
+    std::set<std::string> seen;
     for (const auto& entry : map) {
         if (!entry.first.IsScalar())
             fail(entry.first, field, "expected a plain field name as key");
         const std::string key = entry.first.Scalar();
+        // YAML would keep only one of the two values, silently.
+        if (!seen.insert(key).second)
+            fail(entry.first, join(field, key), "duplicate field");
         if (allowed.count(key) != 0)
             continue;
         std::string best;

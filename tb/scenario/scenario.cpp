@@ -634,7 +634,14 @@ bool parse_u64(const std::string& text, uint64_t& value) {
 
 Scenario load_scenario(const std::string& path) {
     Scenario s;
-    Loader(path, s).load();
+    try {
+        Loader(path, s).load();
+    } catch (const YAML::Exception& e) {
+        // A node shape the checks above did not foresee is still the user's input, not a bug.
+        throw_input_error(
+            path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1),
+            "", "unexpected YAML structure: " + e.msg);
+    }
     return s;
 }
 

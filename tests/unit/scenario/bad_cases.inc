@@ -49,3 +49,7 @@
     {"expect_exit.yaml", "expect.exit_code: expected an integer in [0, 1], got 2"},
     {"expect_accuracy_no_gt.yaml", "expect.accuracy_pct: needs ground_truth"},
     {"expect_budget.yaml", "expect.budget_ms: expected a number in [0.001, 1e+06] ms, got 0"},
+    {"duplicate_key.yaml", "duplicate_key.yaml:2:1: name: duplicate field"},
+    {"platform_key_list.yaml", "platform_key_list.yaml:"},
+    {"frames_scalar.yaml", "frames: expected a mapping of fields"},
+    {"timing_left_scalar.yaml", "timing.left: expected a mapping of fields"},

@@ -1,0 +1,2 @@
+name: bad
+frames: all of them

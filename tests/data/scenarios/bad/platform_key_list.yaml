@@ -1,0 +1,7 @@
+name: bad
+frames:
+  pairs:
+    - {left: ../../middlebury2001/tsukuba/imL.png, right: ../../middlebury2001/tsukuba/imR.png}
+platform:
+  ? [a, b]
+  : 3
