@@ -214,10 +214,15 @@ unsigned Board::debug_write(uint64_t address, const void* data, unsigned length,
 }
 
 tlm::tlm_response_status Board::transport(tlm::tlm_command cmd, uint64_t address, void* data,
-                                          unsigned length, sc_core::sc_time& delay) {
+                                          unsigned length, sc_core::sc_time& delay,
+                                          MasterKind master) {
     tlm::tlm_generic_payload tx;
     prepare(tx, cmd, address, data, length);
+    MasterIdExtension id;
+    id.kind = master;
+    tx.set_extension(&id);
     debug_port->b_transport(tx, delay);
+    tx.clear_extension(&id);
     return tx.get_response_status();
 }
 

@@ -29,6 +29,7 @@
 #include "models/cache/l2_controller.h"
 #include "models/core/bus.h"
 #include "models/core/clock.h"
+#include "models/core/master_id.h"
 #include "models/core/memory.h"
 #include "models/dspbios/os.h"
 #include "models/edma/edma.h"
@@ -133,8 +134,11 @@ public:
                         tlm::tlm_response_status* status = nullptr);
     unsigned debug_write(uint64_t address, const void* data, unsigned length,
                          tlm::tlm_response_status* status = nullptr);
+    // `master` marks the transaction for the EMIF's arbitration and statistics (the
+    // firmware's L2 line fills use MasterKind::kL2Cache).
     tlm::tlm_response_status transport(tlm::tlm_command cmd, uint64_t address, void* data,
-                                       unsigned length, sc_core::sc_time& delay);
+                                       unsigned length, sc_core::sc_time& delay,
+                                       MasterKind master = MasterKind::kCpu);
 
 private:
     // Binds the next Bus output to `target` and maps the region there.

@@ -180,6 +180,10 @@ ParamSchema build_schema() {
               "CLK tick period (timer 0 interrupt)",
               "dm642-facts.md 6 (S18: default 1 ms per interrupt)"));
     // --- Checks and run control
+    s.add(choice("c64x.l2_fills_via_emif", T::kBool, "true", "", {},
+                 "issue each kernel's external L2 line fills through the EMIF model while it "
+                 "runs (they compete with the EDMA); false: charge the idle-bus estimate",
+                 "testbench switch"));
     s.add(num("budget.frame_ms", T::kDouble, "39", "ms", 0.001, 1e6,
               "ranging time budget per frame", "paper 4.2 Table 3 (about 39 ms)"));
     s.add(num("run.frames", T::kInt, "0", "frames", 0, 1000000,

@@ -34,6 +34,7 @@ RangingFirmware::Config RangingFirmware::config_from(const dm642::Config& platfo
     c.pipeline.gauss_sigma = platform.get_double("algo.gauss_sigma");
     c.pipeline.edge_threshold = static_cast<int>(platform.get_int("algo.edge_threshold"));
     c.cost = cost_params_from_config(platform);
+    c.l2_fills_via_emif = platform.get_bool("c64x.l2_fills_via_emif");
     return c;
 }
 
@@ -205,13 +206,64 @@ void RangingFirmware::charge(TaskContext& ctx, const RangingCost& cost, const ch
     const RangingKernelCost* k = cost.find(kernel);
     if (k == nullptr)
         throw std::logic_error(std::string("ranging firmware: no cost for kernel ") + kernel);
-    const auto cpu = static_cast<uint64_t>(k->cost.cpu_cycles);
-    const auto stall = static_cast<uint64_t>(k->cost.stall_cycles);
+    const MemCost& mem = k->cost.mem;
+    KernelCycles charged{kernel, k->cost.cpu_cycles, k->cost.stall_cycles, k->cost.stall_cycles, 0};
     ctx.set_activity(kernel);
-    ctx.consume(cpu, stall);
+    if (!fw_.l2_fills_via_emif || mem.l2_misses <= 0) {
+        ctx.consume(static_cast<uint64_t>(k->cost.cpu_cycles),
+                    static_cast<uint64_t>(k->cost.stall_cycles));
+    } else {
+        // The kernel's instructions and L1D stalls come from the cost model; its external line
+        // fills are real EMIF reads issued while it runs, slice by slice, so they queue with
+        // the capture EDMA and background traffic at the EMIF in simulated-time order.
+        const uint64_t per_slice = std::max(1u, fw_.fills_per_slice);
+        const uint64_t slices = (static_cast<uint64_t>(mem.l2_misses) + per_slice - 1) / per_slice;
+        auto share = [slices](int64_t total, uint64_t i) {
+            const auto t = static_cast<uint64_t>(total);
+            return t * (i + 1) / slices - t * i / slices;
+        };
+        charged.stall_cycles = 0;
+        for (uint64_t i = 0; i < slices; ++i) {
+            const uint64_t l1d = share(mem.l1d_stall_cycles, i);
+            ctx.consume(share(k->cost.cpu_cycles, i), l1d);
+            const uint64_t fills = share(mem.l2_misses, i);
+            charged.stall_cycles += static_cast<int64_t>(l1d + line_fills(ctx, fills, result));
+            charged.line_fills += static_cast<int64_t>(fills);
+        }
+    }
     ctx.set_activity("");
-    result.kernels.push_back({kernel, k->cost.cpu_cycles, k->cost.stall_cycles});
-    result.charged_cycles += k->cost.cpu_cycles + k->cost.stall_cycles;
+    result.charged_cycles += charged.cpu_cycles + charged.stall_cycles;
+    result.kernels.push_back(std::move(charged));
+}
+
+uint64_t RangingFirmware::line_fills(TaskContext& ctx, uint64_t count, const FrameResult& pair) {
+    // Lines walk the owned pair's Y buffers, left then right, in address order (the streaming
+    // pattern the cost model assumed), so the SDRAM sees the row hits and misses of a real
+    // sequential read.
+    std::array<uint32_t, kCameras> base{};
+    uint32_t field_bytes = 0;
+    for (const CaptureFifoPlan& f : plan_.fifos) {
+        if (f.component == 0 && f.port < kCameras) {
+            base[f.port] = f.buffers.at(pair.buffer[f.port]);
+            field_bytes = f.field_bytes;
+        }
+    }
+    const uint64_t lines_per_field = std::max<uint64_t>(1, field_bytes / kLineFillBytes);
+    sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
+    std::array<uint8_t, kLineFillBytes> line{};
+    for (uint64_t i = 0; i < count; ++i) {
+        const uint64_t n = fill_cursor_++ % (kCameras * lines_per_field);
+        const uint64_t address = base[n / lines_per_field] + (n % lines_per_field) * kLineFillBytes;
+        const auto status = board_.transport(tlm::TLM_READ_COMMAND, address, line.data(),
+                                             kLineFillBytes, delay, MasterKind::kL2Cache);
+        fill_errors_ += status != tlm::TLM_OK_RESPONSE;
+    }
+    const ClockDomain& cpu = board_.cpu_clock();
+    const sc_core::sc_time now = ctx.now();
+    const uint64_t wait = cpu.next_cycle_at_or_after(now + delay) - cpu.next_cycle_at_or_after(now);
+    const uint64_t stall = wait + count * static_cast<uint64_t>(fw_.cost.l2_miss_overhead_cycles);
+    ctx.stall(stall);
+    return stall;
 }
 
 void RangingFirmware::range_pair(TaskContext& ctx, uint64_t pair, uint64_t dropped) {

@@ -34,7 +34,9 @@ namespace dm642 {
 struct KernelCycles {
     std::string name;  // the ranging_costs kernel name ("gaussian", ..., "triangulation")
     int64_t cpu_cycles = 0;
-    int64_t stall_cycles = 0;
+    int64_t stall_cycles = 0;            // L1D stalls (model) + external line fills (EMIF, as run)
+    int64_t predicted_stall_cycles = 0;  // the cost model's estimate, idle EMIF
+    int64_t line_fills = 0;              // external L2 line fills issued through the EMIF
 };
 
 struct FrameResult {
@@ -83,6 +85,15 @@ public:
         // Cycles of the ISR body besides its four CIPR bus accesses (bookkeeping, posts).
         uint64_t isr_body_cycles = 100;
         bool keep_maps = false;  // copy the disparity map and the left field into results
+        // Issue each kernel's external L2 line fills through the EMIF while it runs, so they
+        // compete with the capture EDMA and the background traffic (c64x.l2_fills_via_emif);
+        // off: charge the cost model's idle-bus estimate instead.
+        bool l2_fills_via_emif = true;
+        // Line fills issued back to back before the kernel's next piece of computation. The
+        // EMIF serves b_transport reservations in call order, so a long batch would claim the
+        // bus ahead of masters that arrive meanwhile; small batches keep the fills in
+        // simulated-time order with the EDMA and the traffic.
+        unsigned fills_per_slice = 4;
         PipelineParams pipeline;
         CostParams cost;
     };
@@ -110,18 +121,23 @@ public:
     // them (SDRAM behind the L2 cache), and those that failed.
     uint64_t debug_reads() const { return debug_reads_; }
     uint64_t read_errors() const { return read_errors_; }
+    uint64_t fill_errors() const { return fill_errors_; }
     Task& task() { return *task_; }
     Hwi& isr() { return *isr_; }
 
 private:
     static constexpr unsigned kCameras = 2;
     static constexpr unsigned kComponents = 3;
+    static constexpr unsigned kLineFillBytes = 128;  // L2 line (dm642-facts.md 2, S6)
 
     void init(TaskContext& ctx);
     void isr_body(TaskContext& ctx);
     void task_body(TaskContext& ctx);
     void range_pair(TaskContext& ctx, uint64_t pair, uint64_t dropped);
     void charge(TaskContext& ctx, const RangingCost& cost, const char* kernel, FrameResult& result);
+    // Reads `count` L2 lines of the pair through the EMIF as the L2 controller would and
+    // stalls the task for the time they took; returns the stall cycles.
+    uint64_t line_fills(TaskContext& ctx, uint64_t count, const FrameResult& pair);
     cv::Mat read_field(TaskContext& ctx, unsigned camera, unsigned buffer);
     void on_tr(const EdmaTrRecord& record);
     uint64_t hwi_cycles() const;
@@ -156,6 +172,8 @@ private:
     uint64_t isr_bus_errors_ = 0;
     uint64_t debug_reads_ = 0;
     uint64_t read_errors_ = 0;
+    uint64_t fill_cursor_ = 0;  // next line of the pair the line fills read
+    uint64_t fill_errors_ = 0;
 };
 
 }  // namespace dm642

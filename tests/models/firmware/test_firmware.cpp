@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -71,9 +72,9 @@ struct Bench {
     std::vector<uint64_t> task_cycles;  // the task's cpu + stall cycles at each publication
     double wall_s = 0;
 
-    Bench(uint64_t frames, unsigned ring, bool keep_maps) {
+    Bench(uint64_t frames, unsigned ring, bool keep_maps, Board::Options options = {}) {
         cfg.set("run.frames", std::to_string(frames), "test");
-        board = std::make_unique<Board>("board", cfg);
+        board = std::make_unique<Board>("board", cfg, options);
         for (unsigned cam = 0; cam < 2; ++cam)
             board->set_frame_source(cam, [cam](uint64_t) { return tsukuba(cam == 1); });
         RangingFirmware::Config fc = RangingFirmware::config_from(cfg);
@@ -209,41 +210,109 @@ TEST(Firmware, TsukubaThroughTheWholePathMatchesTheNativePipelineWithoutRacesInA
         EXPECT_LT(o.begin, o.end);
 }
 
-TEST(Firmware, TwoRunsGiveIdenticalResults) {
-    // SystemC elaborates once per process, so each run is a forked child that sends its
-    // serialized results back through a pipe.
-    auto run_child = []() -> std::string {
-        int fd[2];
-        if (pipe(fd) != 0)
-            return "pipe failed";
-        const pid_t pid = fork();
-        if (pid == 0) {
-            close(fd[0]);
-            Bench b(4, 3, false);
-            b.run(4);
-            const std::string text = serialize(b.results);
-            const ssize_t n = write(fd[1], text.data(), text.size());
-            close(fd[1]);
-            _exit(n == static_cast<ssize_t>(text.size()) ? 0 : 1);
-        }
-        close(fd[1]);
-        std::string text;
-        char buf[4096];
-        ssize_t n;
-        while ((n = read(fd[0], buf, sizeof buf)) > 0)
-            text.append(buf, static_cast<size_t>(n));
+namespace {
+
+// SystemC elaborates once per process, so a run that must be compared with another is a
+// forked child that sends its text back through a pipe.
+std::string run_in_child(const std::function<std::string()>& body) {
+    int fd[2];
+    if (pipe(fd) != 0)
+        return "pipe failed";
+    const pid_t pid = fork();
+    if (pid == 0) {
         close(fd[0]);
-        int status = 0;
-        waitpid(pid, &status, 0);
-        if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-            return "child failed";
-        return text;
+        const std::string text = body();
+        const ssize_t n = write(fd[1], text.data(), text.size());
+        close(fd[1]);
+        _exit(n == static_cast<ssize_t>(text.size()) ? 0 : 1);
+    }
+    close(fd[1]);
+    std::string text;
+    char buf[4096];
+    ssize_t n;
+    while ((n = read(fd[0], buf, sizeof buf)) > 0)
+        text.append(buf, static_cast<size_t>(n));
+    close(fd[0]);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+        return "child failed";
+    return text;
+}
+
+}  // namespace
+
+TEST(Firmware, TwoRunsGiveIdenticalResults) {
+    auto run = [] {
+        Bench b(4, 3, false);
+        b.run(4);
+        return serialize(b.results);
     };
-    const std::string a = run_child();
-    const std::string b = run_child();
+    const std::string a = run_in_child(run);
+    const std::string b = run_in_child(run);
     std::printf("%s", a.c_str());
     EXPECT_NE(a.find("gaussian:"), std::string::npos);
     EXPECT_EQ(a, b);
+}
+
+// The kernels' external L2 line fills are real EMIF reads (master kL2Cache), so they queue
+// behind other masters: urgent background traffic must lengthen the stall per line fill.
+TEST(Firmware, KernelLineFillsAreEmifReadsThatCompeteWithOtherMasters) {
+    auto run = [](bool traffic) {
+        return run_in_child([traffic] {
+            Board::Options options;
+            if (traffic) {
+                // 2 KiB urgent reads every 4 us (512 MB/s) for the whole run.
+                for (int i = 0; i < 80000; ++i) {
+                    options.traffic.push_back(
+                        {sc_core::sc_time(4.0 * i, sc_core::SC_US), 2048, true,
+                         static_cast<uint64_t>(0x01000000 + (i % 64) * 2048)});
+                }
+                options.traffic_priority = 0;
+            }
+            Bench b(4, 4, false, options);
+            b.run(4);
+            int64_t fills = 0;
+            int64_t fill_stall = 0;
+            for (const FrameResult& r : b.results) {
+                for (const KernelCycles& k : r.kernels) {
+                    fills += k.line_fills;
+                    if (k.line_fills > 0)
+                        fill_stall += k.stall_cycles;
+                }
+            }
+            const uint64_t l2_bytes = b.board->emif().stats(MasterKind::kL2Cache).bytes_read;
+            std::ostringstream o;
+            o << b.results.size() << ' ' << fills << ' ' << fill_stall << ' ' << l2_bytes << ' '
+              << b.fw->fill_errors();
+            return o.str();
+        });
+    };
+    std::istringstream quiet(run(false)), busy(run(true));
+    int64_t n_q = 0, fills_q = 0, stall_q = 0, errors_q = 0;
+    int64_t n_b = 0, fills_b = 0, stall_b = 0, errors_b = 0;
+    uint64_t bytes_q = 0, bytes_b = 0;
+    quiet >> n_q >> fills_q >> stall_q >> bytes_q >> errors_q;
+    busy >> n_b >> fills_b >> stall_b >> bytes_b >> errors_b;
+    std::printf("[ fills    ] quiet: %lld results, %lld fills, %lld stall cycles\n",
+                static_cast<long long>(n_q), static_cast<long long>(fills_q),
+                static_cast<long long>(stall_q));
+    std::printf("[ fills    ] busy:  %lld results, %lld fills, %lld stall cycles\n",
+                static_cast<long long>(n_b), static_cast<long long>(fills_b),
+                static_cast<long long>(stall_b));
+    ASSERT_GT(n_q, 0);
+    ASSERT_GT(n_b, 0);
+    ASSERT_GT(fills_q, 0);
+    EXPECT_EQ(errors_q, 0);
+    EXPECT_EQ(errors_b, 0);
+    // Every fill is one 128-byte line read at the EMIF as the L2 controller's master.
+    EXPECT_EQ(bytes_q, static_cast<uint64_t>(fills_q) * 128);
+    EXPECT_EQ(bytes_b, static_cast<uint64_t>(fills_b) * 128);
+    // Same work per frame, so the stall per fill is what the traffic changes: the fills wait
+    // for traffic bursts already on the bus (measured: 162.6 -> 172.7 CPU cycles per fill).
+    // Charging the idle-bus estimate instead would leave the two equal.
+    EXPECT_EQ(fills_b, fills_q);
+    EXPECT_GT(static_cast<double>(stall_b) / fills_b, static_cast<double>(stall_q) / fills_q);
 }
 
 TEST(Firmware, AOneBufferRingIsCaughtAsABufferRace) {
