@@ -1,12 +1,13 @@
-# A configuration that breaks the capture buffering: an urgent background bus master keeps
-# the EMIF busy for 20 ms, so the medium-priority capture EDMA cannot drain the 5 KiB video
-# port FIFOs (about 7 lines of Y, under 0.5 ms of video), and then the EDMA is disabled for
-# 5 ms. FIFO overruns must be reported and the run must fail (exit code 1).
+# A configuration that breaks the capture buffering: on an EMIF slowed to 5 MHz (40 MB/s),
+# where the capture alone still fits, an urgent background bus master writing 40 MiB from
+# t = 200 ms takes so much of the bus that the medium-priority capture EDMA cannot drain the
+# 5 KiB video port FIFOs; later the EDMA is disabled for 5 ms. FIFO overruns must be reported
+# and the run must fail (exit code 1). README.md has the measurements.
 # Schema: docs/scenario-format.md.
 name: overload
 description: >-
-  Tsukuba sequence with a 20 ms urgent EMIF write burst at t = 200 ms and the EDMA disabled
-  from 400 to 405 ms; expects FIFO overruns.
+  Tsukuba sequence on a 5 MHz EMIF with an urgent 40 MiB background write burst from
+  t = 200 ms and the EDMA disabled from 400 to 405 ms; expects FIFO overruns.
 frames:
   pairs:
     - {left: ../../tests/data/middlebury2001/tsukuba/imL.png,
@@ -21,6 +22,7 @@ traffic:
 faults:
   - {type: edma_disabled, at_ms: 400, duration_ms: 5}
 platform:
+  emif.clock_mhz: 5       # what-if: a slow shared memory bus (default 133)
   edma.vp_priority: medium
 expect:
   budget_ms: 39

@@ -71,7 +71,8 @@ TEST(ShippedTraces, OverloadExpectsAFailedRun) {
     for (const TrafficRequest& r : s.traffic.requests)
         bytes += r.bytes;
     EXPECT_GE(bytes, 20u << 20);
-    make_run_config(s, {});  // addresses fit the SDRAM
+    const Config c = make_run_config(s, {});              // addresses fit the SDRAM
+    EXPECT_DOUBLE_EQ(c.get_double("emif.clock_mhz"), 5);  // where the burst starves the EDMA
 }
 
 struct BadCase {
