@@ -462,9 +462,11 @@ inline void select8(const int16_t* base, ptrdiff_t step, int klo, int khi, const
     // equality) and, for the uniqueness test, how many of 0..khi are above the limit (padding
     // counts as above).
     alignas(16) int16_t lim[8];
+    const int u = std::max(0, uniqueness_pct);
     for (int l = 0; l < 8; ++l) {
-        const int64_t limit =
-            static_cast<int64_t>(out.min[l]) * (100 + std::max(0, uniqueness_pct)) / 100;
+        // min * (100 + u) < 2^31 for u <= 60000 (min <= 32767): int arithmetic is exact there.
+        const int64_t limit = u <= 60000 ? static_cast<int64_t>(out.min[l] * (100 + u) / 100)
+                                         : static_cast<int64_t>(out.min[l]) * (100 + u) / 100;
         lim[l] = static_cast<int16_t>(std::min<int64_t>(limit, 32767));
         out.lim[l] = lim[l];
     }
@@ -685,9 +687,12 @@ MatchStats match(const cv::Mat& ref, const cv::Mat& other, const cv::Mat& mask,
             auto cost = [&](int k) { return base[l + k * step]; };
             if (p.uniqueness_pct > 0) {
                 const int16_t lim = lanes.lim[l];
-                int close = khi + 1 - lanes.gt[l];
-                for (int k = std::max(0, best - 1); k <= std::min(n - 1, best + 1); ++k)
-                    close -= cost(k) <= lim ? 1 : 0;
+                // Costs <= lim among 0..n-1, less the minimum itself and its two neighbours.
+                int close = khi + 1 - lanes.gt[l] - 1;
+                if (best > 0)
+                    close -= cost(best - 1) <= lim ? 1 : 0;
+                if (best < n - 1)
+                    close -= cost(best + 1) <= lim ? 1 : 0;
                 if (close > 0)
                     continue;
             }
