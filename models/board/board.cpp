@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "models/core/params.h"
+#include "models/core/payload.h"
 
 namespace dm642 {
 
@@ -177,26 +178,10 @@ std::string Board::address_map_text() const {
     return s.str();
 }
 
-namespace {
-
-void prepare(tlm::tlm_generic_payload& tx, tlm::tlm_command cmd, uint64_t address, void* data,
-             unsigned length) {
-    tx.set_command(cmd);
-    tx.set_address(address);
-    tx.set_data_ptr(static_cast<unsigned char*>(data));
-    tx.set_data_length(length);
-    tx.set_streaming_width(length);
-    tx.set_byte_enable_ptr(nullptr);
-    tx.set_dmi_allowed(false);
-    tx.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-}
-
-}  // namespace
-
 unsigned Board::debug_read(uint64_t address, void* data, unsigned length,
                            tlm::tlm_response_status* status) {
     tlm::tlm_generic_payload tx;
-    prepare(tx, tlm::TLM_READ_COMMAND, address, data, length);
+    prepare_payload(tx, tlm::TLM_READ_COMMAND, address, data, length);
     const unsigned n = debug_port->transport_dbg(tx);
     if (status != nullptr)
         *status = tx.get_response_status();
@@ -206,7 +191,7 @@ unsigned Board::debug_read(uint64_t address, void* data, unsigned length,
 unsigned Board::debug_write(uint64_t address, const void* data, unsigned length,
                             tlm::tlm_response_status* status) {
     tlm::tlm_generic_payload tx;
-    prepare(tx, tlm::TLM_WRITE_COMMAND, address, const_cast<void*>(data), length);
+    prepare_payload(tx, tlm::TLM_WRITE_COMMAND, address, const_cast<void*>(data), length);
     const unsigned n = debug_port->transport_dbg(tx);
     if (status != nullptr)
         *status = tx.get_response_status();
@@ -217,7 +202,7 @@ tlm::tlm_response_status Board::transport(tlm::tlm_command cmd, uint64_t address
                                           unsigned length, sc_core::sc_time& delay,
                                           MasterKind master) {
     tlm::tlm_generic_payload tx;
-    prepare(tx, cmd, address, data, length);
+    prepare_payload(tx, cmd, address, data, length);
     MasterIdExtension id;
     id.kind = master;
     tx.set_extension(&id);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "models/core/payload.h"
+
 namespace dm642 {
 
 namespace {
@@ -238,14 +240,7 @@ tlm::tlm_response_status C64xCore::transport(ExecContext& ctx, tlm::tlm_command 
     if (out.size() == 0)
         return tlm::TLM_ADDRESS_ERROR_RESPONSE;
     tlm::tlm_generic_payload tx;
-    tx.set_command(cmd);
-    tx.set_address(address);
-    tx.set_data_ptr(static_cast<unsigned char*>(data));
-    tx.set_data_length(length);
-    tx.set_streaming_width(length);
-    tx.set_byte_enable_ptr(nullptr);
-    tx.set_dmi_allowed(false);
-    tx.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+    prepare_payload(tx, cmd, address, data, length);
     sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
     out->b_transport(tx, delay);
     const sc_core::sc_time now = sc_core::sc_time_stamp();

@@ -10,25 +10,11 @@
 #include <stdexcept>
 
 #include "kernels/errors.h"
+#include "kernels/yaml_reader.h"
 
 namespace dm642 {
 
 namespace {
-
-size_t edit_distance(const std::string& a, const std::string& b) {
-    std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
-    for (size_t j = 0; j <= b.size(); ++j)
-        prev[j] = j;
-    for (size_t i = 1; i <= a.size(); ++i) {
-        cur[0] = i;
-        for (size_t j = 1; j <= b.size(); ++j) {
-            const size_t subst = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
-            cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, subst});
-        }
-        std::swap(prev, cur);
-    }
-    return prev[b.size()];
-}
 
 std::string trim(const std::string& s) {
     const auto first = s.find_first_not_of(" \t\r\n");
@@ -78,7 +64,8 @@ std::string ParamSchema::nearest(const std::string& name) const {
         // Matching the last component alone catches "--set window=15" for "algo.window".
         const auto dot = spec.name.rfind('.');
         const std::string leaf = dot == std::string::npos ? spec.name : spec.name.substr(dot + 1);
-        const size_t d = std::min(edit_distance(name, spec.name), edit_distance(name, leaf) + 1);
+        const size_t d = std::min(YamlReader::edit_distance(name, spec.name),
+                                  YamlReader::edit_distance(name, leaf) + 1);
         if (d < best_distance) {
             best_distance = d;
             best = spec.name;
