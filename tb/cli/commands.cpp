@@ -8,6 +8,7 @@ Command add_calibrate_command(CLI::App& app);
 Command add_evaluate_command(CLI::App& app);
 Command add_costmodel_command(CLI::App& app);
 Command add_render_simple_command(CLI::App& app);
+Command add_run_command(CLI::App& app);
 
 std::vector<Command> add_all_commands(CLI::App& app) {
     std::vector<Command> commands;
@@ -17,6 +18,7 @@ std::vector<Command> add_all_commands(CLI::App& app) {
     commands.push_back(add_evaluate_command(app));
     commands.push_back(add_costmodel_command(app));
     commands.push_back(add_render_simple_command(app));
+    commands.push_back(add_run_command(app));
     return commands;
 }
 

@@ -21,3 +21,6 @@ endfunction()
 # Middlebury-style calib.txt (distance vs truth), bad inputs (exit 2); `dm642tb calibrate` on
 # the OpenCV chessboard pairs.
 dm642_add_system_test(system_range SOURCES range/test_range_cli.cpp LIBS dm642_kernels)
+# run/: `dm642tb run` on the default trace (4 frames): exit code vs checks, report keys, frames.csv,
+# byte-identical repeat outside "host", bad --set and missing scenario (exit 2).
+dm642_add_system_test(system_run SOURCES run/test_run_cli.cpp)

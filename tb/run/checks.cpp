@@ -1,0 +1,133 @@
+#include "tb/run/checks.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace dm642 {
+
+namespace {
+
+double ms(const sc_core::sc_time& t) {
+    return t.to_seconds() * 1e3;
+}
+
+CheckResult check_budget(const RunObservations& obs) {
+    CheckResult c{"budget", true, "", {}};
+    uint64_t over = 0;
+    for (const FrameResult& f : obs.frames) {
+        if (f.ranging_ms > obs.budget_ms) {
+            ++over;
+            c.failures.push_back(fmt::format(
+                "budget: firmware frame {} took {:.3f} ms > {:.3f} ms budget (ranging "
+                "{:.3f}..{:.3f} ms)",
+                f.index, f.ranging_ms, obs.budget_ms, ms(f.start_time), ms(f.end_time)));
+        }
+    }
+    c.pass = over == 0;
+    c.detail = fmt::format("{} of {} frames over the {:.3f} ms budget", over, obs.frames.size(),
+                           obs.budget_ms);
+    return c;
+}
+
+CheckResult check_overruns(const RunObservations& obs) {
+    CheckResult c{"fifo_overruns", true, "", {}};
+    c.pass = obs.overruns.size() <= obs.max_overruns;
+    c.detail = fmt::format("{} FIFOs overran (allowed {})", obs.overruns.size(), obs.max_overruns);
+    if (!c.pass) {
+        for (const FifoOverrun& o : obs.overruns)
+            c.failures.push_back(
+                fmt::format("fifo_overruns: VP{} {} FIFO overran at {:.6f} ms, {} bytes dropped",
+                            o.port, o.fifo, ms(o.first), o.dropped_bytes));
+    }
+    return c;
+}
+
+CheckResult check_drops(const RunObservations& obs) {
+    CheckResult c{"frames_dropped", true, "", {}};
+    c.pass = !obs.max_drops || obs.frames_dropped <= *obs.max_drops;
+    c.detail = obs.max_drops
+                   ? fmt::format("{} stereo pairs dropped (allowed {})", obs.frames_dropped,
+                                 *obs.max_drops)
+                   : fmt::format("{} stereo pairs dropped (not gated: no expect.max_drops)",
+                                 obs.frames_dropped);
+    if (!c.pass) {
+        // Name where the skips happened: the frame after each gap.
+        for (const FrameResult& f : obs.frames) {
+            if (f.dropped_before > 0)
+                c.failures.push_back(
+                    fmt::format("frames_dropped: firmware skipped {} pair(s) before frame {} "
+                                "(started {:.3f} ms)",
+                                f.dropped_before, f.index, ms(f.start_time)));
+        }
+        c.failures.push_back(fmt::format("frames_dropped: {} in total > {} allowed",
+                                         obs.frames_dropped, *obs.max_drops));
+    }
+    return c;
+}
+
+CheckResult check_races(const RunObservations& obs) {
+    CheckResult c{"buffer_races", true, "", {}};
+    c.pass = obs.races.size() <= obs.max_races;
+    c.detail = fmt::format("{} buffer races (allowed {})", obs.races.size(), obs.max_races);
+    if (!c.pass) {
+        for (const BufferRace& r : obs.races)
+            c.failures.push_back(
+                fmt::format("buffer_races: EDMA channel {} wrote camera {} buffer {} while the "
+                            "task owned it, at {:.6f} ms",
+                            r.channel, r.camera, r.buffer, ms(r.time)));
+    }
+    return c;
+}
+
+}  // namespace
+
+std::vector<std::optional<double>> range_errors_pct(const RunObservations& obs) {
+    std::vector<std::optional<double>> out(obs.frames.size());
+    for (size_t i = 0; i < obs.frames.size(); ++i) {
+        const FrameResult& f = obs.frames[i];
+        if (i < obs.truth_cm.size() && obs.truth_cm[i] && f.has_distance && *obs.truth_cm[i] > 0)
+            out[i] = std::abs(f.distance_mm / 10.0 - *obs.truth_cm[i]) / *obs.truth_cm[i] * 100.0;
+    }
+    return out;
+}
+
+std::vector<CheckResult> run_checks(const RunObservations& obs) {
+    std::vector<CheckResult> checks;
+    checks.push_back(check_budget(obs));
+    checks.push_back(check_overruns(obs));
+    checks.push_back(check_drops(obs));
+    checks.push_back(check_races(obs));
+    if (obs.accuracy_pct) {
+        CheckResult c{"accuracy", true, "", {}};
+        double sum = 0;
+        size_t n = 0;
+        for (const auto& e : range_errors_pct(obs)) {
+            if (e) {
+                sum += 100.0 - *e;
+                ++n;
+            }
+        }
+        if (n == 0) {
+            // A gate with nothing to measure must not pass silently.
+            c.pass = false;
+            c.detail = "no frame had both a distance and a ground-truth distance";
+            c.failures.push_back(
+                "accuracy: firmware published no distance to compare with "
+                "ground_truth.distance_cm");
+        } else {
+            const double mean = sum / static_cast<double>(n);
+            c.pass = mean >= *obs.accuracy_pct;
+            c.detail = fmt::format("mean accuracy {:.3f} % over {} frames (minimum {:.3f} %)", mean,
+                                   n, *obs.accuracy_pct);
+            if (!c.pass)
+                c.failures.push_back(fmt::format(
+                    "accuracy: firmware distance mean accuracy {:.3f} % < {:.3f} % over {} frames",
+                    mean, *obs.accuracy_pct, n));
+        }
+        checks.push_back(c);
+    }
+    return checks;
+}
+
+}  // namespace dm642

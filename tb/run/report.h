@@ -1,0 +1,36 @@
+// The run's outputs (docs/report-format.md): report.json, frames.csv, report.md. Built from
+// the observations and the check results only, so everything but the "host" section is a
+// function of the inputs and two runs of the same scenario give the same bytes.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+#include "tb/run/checks.h"
+
+namespace dm642 {
+
+struct RunSummaryInputs {
+    uint64_t max_fifo_fill_bytes = 0;
+    double cpu_load = 0;
+    double emif_utilization = 0;
+};
+
+struct HostStats {
+    double wall_s = 0;
+    double sim_s = 0;
+    double peak_rss_mb = 0;
+};
+
+constexpr int kReportSchemaVersion = 1;
+
+nlohmann::json make_report_json(const RunObservations& obs, const std::vector<CheckResult>& checks,
+                                const RunSummaryInputs& totals, const nlohmann::json& config,
+                                const nlohmann::json& scenario, const HostStats& host,
+                                int exit_code, int expected_exit_code);
+std::string make_frames_csv(const RunObservations& obs);
+std::string make_report_md(const nlohmann::json& report);
+
+}  // namespace dm642

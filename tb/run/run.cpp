@@ -1,0 +1,211 @@
+#include "tb/run/run.h"
+
+#include <fmt/format.h>
+#include <sys/resource.h>
+#include <yaml-cpp/yaml.h>
+#include <opencv2/imgcodecs.hpp>
+#include <systemc>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#include "kernels/errors.h"
+#include "kernels/io.h"
+#include "kernels/triangulation.h"
+#include "models/board/board.h"
+#include "tb/firmware/ranging_firmware.h"
+#include "tb/run/checks.h"
+#include "tb/run/report.h"
+#include "tb/scenario/scenario.h"
+
+namespace dm642 {
+
+namespace {
+
+constexpr double kFramePeriodMs = 40.0;  // 25 frames/s: two PAL fields per frame
+// After the last frame: the right camera's phase, then the last pair's ranging (~64 ms at the
+// defaults) and its publication must fit.
+constexpr double kTailMarginMs = 150.0;
+
+const char* fifo_name(unsigned f) {
+    static const char* names[] = {"Y", "Cb", "Cr"};
+    return names[f];
+}
+
+// Whether the scenario file writes expect.max_drops: the loader defaults it to 0, but a run
+// only gates on drops the scenario asked for (docs/report-format.md).
+bool writes_max_drops(const std::string& path) {
+    try {
+        const YAML::Node root = YAML::LoadFile(path);
+        return root["expect"] && root["expect"].IsMap() && root["expect"]["max_drops"];
+    } catch (const YAML::Exception&) {
+        return false;  // load_scenario already accepted the file
+    }
+}
+
+double peak_rss_mb() {
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    return static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux: kilobytes
+}
+
+}  // namespace
+
+int run_scenario(const RunOptions& options) {
+    // The kernel's banner would go to stdout on first use; the run's output is its files.
+    setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 1);
+    const Scenario scenario = load_scenario(options.scenario_path);
+    const Config config = make_run_config(scenario, options.set_assignments);
+    if (scenario.frames.kind != ScenarioFrames::Kind::kImages)
+        throw InputError(scenario.path +
+                         ": frames.bt656: raw BT.656 captures are not replayed by `run` yet "
+                         "(use frames.pairs)");
+    if (!scenario.faults.empty())
+        std::cerr << "dm642tb: warning: " << scenario.faults.size()
+                  << " fault(s) in the scenario are not injected by this version of `run`\n";
+
+    const int64_t run_frames = config.get_int("run.frames");
+    const uint64_t frames =
+        run_frames > 0 ? static_cast<uint64_t>(run_frames) : scenario.frames.count;
+    const std::string out_dir = options.out_dir.empty() ? "out/" + scenario.name : options.out_dir;
+    {
+        std::error_code ec;
+        std::filesystem::create_directories(out_dir, ec);
+        if (ec)
+            throw InputError(out_dir + ": --out: cannot create the directory (" + ec.message() +
+                             ")");
+    }
+
+    // Each distinct pair is decoded once; the cameras cycle through them.
+    std::vector<std::array<cv::Mat, 2>> images;
+    for (const ImagePair& p : scenario.frames.pairs) {
+        std::array<cv::Mat, 2> pair = {cv::imread(p.left, cv::IMREAD_COLOR),
+                                       cv::imread(p.right, cv::IMREAD_COLOR)};
+        for (unsigned cam = 0; cam < 2; ++cam) {
+            if (pair[cam].empty())
+                throw InputError((cam == 0 ? p.left : p.right) +
+                                 ": frames.pairs: cannot read the image");
+        }
+        images.push_back(pair);
+    }
+
+    Board::Options board_options;
+    double max_phase_ms = 0;
+    for (unsigned cam = 0; cam < Board::kCameras; ++cam) {
+        board_options.camera_timing[cam] = scenario_camera_timing(scenario, config, cam);
+        max_phase_ms = std::max(max_phase_ms, scenario.timing.camera[cam].phase_us / 1000.0);
+    }
+    board_options.traffic = scenario.traffic.requests;
+    board_options.traffic_priority = scenario.traffic.priority;
+    Board board("board", config, board_options);
+    for (unsigned cam = 0; cam < Board::kCameras; ++cam) {
+        board.set_frame_source(
+            cam, [&images, cam](uint64_t k) -> cv::Mat { return images[k % images.size()][cam]; });
+    }
+
+    std::optional<RectifiedGeometry> geometry;
+    if (scenario.calibration)
+        geometry = geometry_from_rectified(*scenario.calibration);
+
+    RunObservations obs;
+    const auto wall0 = std::chrono::steady_clock::now();
+    auto wall_s = [&wall0]() {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    };
+    // Progress from the result sink: at most one line per 0.5 s simulated or per 5 frames.
+    double last_progress_s = 0;
+    uint64_t since_progress = 0;
+    auto progress = [&](const char* what) {
+        const double sim = sc_core::sc_time_stamp().to_seconds();
+        const double wall = wall_s();
+        std::cerr << fmt::format(
+            "dm642tb: {} {}/{} frames ranged, {:.3f} s simulated, sim/wall {:.3f}\n", what,
+            obs.frames.size(), frames, sim, wall > 0 ? sim / wall : 0.0);
+    };
+    RangingFirmware firmware(board, config, RangingFirmware::config_from(config), geometry,
+                             [&](const FrameResult& r) {
+                                 obs.frames.push_back(r);
+                                 ++since_progress;
+                                 const double sim = sc_core::sc_time_stamp().to_seconds();
+                                 if (since_progress >= 5 || sim - last_progress_s >= 0.5) {
+                                     progress("run:");
+                                     since_progress = 0;
+                                     last_progress_s = sim;
+                                 }
+                             });
+
+    const double sim_ms =
+        kFramePeriodMs * static_cast<double>(frames) + max_phase_ms + kTailMarginMs;
+    sc_core::sc_start(sc_core::sc_time(sim_ms, sc_core::SC_MS));
+    progress("done:");
+    const double wall = wall_s();
+
+    // --- Observations for the checkers
+    obs.budget_ms = config.get_double("budget.frame_ms");
+    uint64_t max_fill = 0;
+    for (unsigned p = 0; p < Board::kVideoPorts; ++p) {
+        VideoPort& vp = board.vport(p);
+        for (unsigned f = 0; f < 3; ++f) {
+            const VpFifo fifo = static_cast<VpFifo>(f);
+            max_fill = std::max<uint64_t>(max_fill, vp.peak_fill(fifo));
+            const auto first = vp.first_overrun(fifo);
+            if (first || vp.dropped_bytes(fifo) > 0)
+                obs.overruns.push_back({p, fifo_name(f), vp.dropped_bytes(fifo),
+                                        first ? *first : sc_core::SC_ZERO_TIME});
+        }
+    }
+    obs.frames_dropped = firmware.frames_dropped();
+    obs.races = firmware.buffer_races();
+    for (const FrameResult& f : obs.frames) {
+        // The left camera's field number is the sequence frame the pair shows (one captured
+        // field per frame).
+        obs.truth_cm.push_back(
+            scenario.ground_truth.has_distance()
+                ? std::optional<double>(scenario.ground_truth.distance_for_frame(f.field[0]))
+                : std::nullopt);
+    }
+    obs.max_overruns = scenario.expect.max_overruns;
+    obs.max_races = scenario.expect.max_races;
+    if (writes_max_drops(scenario.path))
+        obs.max_drops = scenario.expect.max_drops;
+    obs.accuracy_pct = scenario.expect.accuracy_pct;
+
+    const std::vector<CheckResult> checks = run_checks(obs);
+    int exit_code = 0;
+    for (const CheckResult& c : checks) {
+        if (!c.pass) {
+            exit_code = 1;
+            for (const std::string& line : c.failures)
+                std::cerr << "dm642tb: FAIL " << line << "\n";
+        }
+    }
+
+    RunSummaryInputs totals;
+    totals.max_fifo_fill_bytes = max_fill;
+    totals.cpu_load = board.cpu().load();
+    totals.emif_utilization = board.emif().utilization();
+    HostStats host{wall, sc_core::sc_time_stamp().to_seconds(), peak_rss_mb()};
+    const nlohmann::json report =
+        make_report_json(obs, checks, totals, config.to_json(), scenario_to_json(scenario), host,
+                         exit_code, scenario.expect.exit_code);
+    const std::filesystem::path dir(out_dir);
+    write_text_atomic((dir / "frames.csv").string(), make_frames_csv(obs));
+    write_text_atomic((dir / "report.md").string(), make_report_md(report));
+    // report.json last: its presence means the run finished and the other files are complete.
+    write_json_atomic((dir / "report.json").string(), report);
+    std::cerr << fmt::format("dm642tb: {}: {} (report in {})\n", scenario.name,
+                             exit_code == 0 ? "PASS" : "FAIL", out_dir);
+    return exit_code;
+}
+
+}  // namespace dm642
+
+// libsystemc's own main() references sc_main, so any binary that links the kernel needs one.
+// dm642tb has its own main() and calls sc_start directly (one run per process), so this is
+// never called; weak, so the test executables' sc_main (tests/support) takes precedence.
+__attribute__((weak)) int sc_main(int, char**) {
+    return 3;  // kExitInternalError: reaching this is a bug
+}

@@ -1,0 +1,171 @@
+// `dm642tb run` end to end on the default trace, shortened with run.frames: the binary is
+// spawned once per run (SystemC elaborates once per process), its exit code, stderr and
+// outputs are checked, and two runs are compared byte for byte outside the "host" section.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace dm642 {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kDefaultScenario =
+    std::string(DM642_SOURCE_DIR) + "/traces/default/scenario.yaml";
+
+struct RunResult {
+    int exit_code = -1;
+    std::string out;
+    std::string err;
+};
+
+std::string quote(const std::string& s) {
+    std::string q = "'";
+    for (char c : s)
+        q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+std::string slurp(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+RunResult run_dm642tb(const std::vector<std::string>& args, const std::string& tag) {
+    const fs::path dir = fs::path(DM642_SYSTEM_OUT) / "logs";
+    fs::create_directories(dir);
+    const std::string out = (dir / (tag + ".out")).string();
+    const std::string err = (dir / (tag + ".err")).string();
+    std::string command = quote(DM642TB_BINARY);
+    for (const auto& a : args)
+        command += " " + quote(a);
+    command += " >" + quote(out) + " 2>" + quote(err);
+    const int status = std::system(command.c_str());
+    RunResult r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(out);
+    r.err = slurp(err);
+    return r;
+}
+
+fs::path fresh_dir(const std::string& name) {
+    const fs::path dir = fs::path(DM642_SYSTEM_OUT) / name;
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+
+size_t count_lines(const std::string& text) {
+    size_t n = 0;
+    for (char c : text)
+        n += c == '\n';
+    return n;
+}
+
+RunResult run_default(const fs::path& out, const std::string& tag) {
+    return run_dm642tb({"run", kDefaultScenario, "--set", "run.frames=4", "--out", out.string()},
+                       tag);
+}
+
+TEST(RunCli, DefaultTraceExitCodeFollowsTheChecksAndTheReportHasEverySummaryKey) {
+    const fs::path out = fresh_dir("default4");
+    const RunResult r = run_default(out, "default4");
+    ASSERT_TRUE(fs::exists(out / "report.json")) << r.err;
+    const nlohmann::json report = nlohmann::json::parse(slurp((out / "report.json").string()));
+    EXPECT_EQ(report["schema_version"], 1);
+    const nlohmann::json& s = report["summary"];
+    for (const char* key : {"frames", "frame_time_ms", "budget_ms", "budget_pass", "fifo_overruns",
+                            "max_fifo_fill_bytes", "frames_dropped", "buffer_races",
+                            "range_error_pct", "cpu_load", "emif_utilization"})
+        EXPECT_TRUE(s.contains(key)) << key;
+    for (const char* key : {"mean", "max", "p99"})
+        EXPECT_TRUE(s["frame_time_ms"].contains(key)) << key;
+    for (const char* key : {"wall_s", "sim_s", "sim_to_wall", "peak_rss_mb"})
+        EXPECT_TRUE(report["host"].contains(key)) << key;
+    EXPECT_TRUE(report["config"].is_object());
+    EXPECT_TRUE(report["scenario"].is_object());
+    // No distance ground truth in the default trace.
+    EXPECT_TRUE(s["range_error_pct"].is_null());
+
+    const size_t frames = s["frames"].get<size_t>();
+    ASSERT_GE(frames, 1u);
+    ASSERT_EQ(report["frames"].size(), frames);
+    EXPECT_DOUBLE_EQ(s["budget_ms"].get<double>(), 39.0);
+    for (const auto& f : report["frames"]) {
+        EXPECT_FALSE(f["kernels"].empty());
+        for (const auto& k : f["kernels"]) {
+            EXPECT_TRUE(k.contains("name"));
+            EXPECT_GT(k["cpu_cycles"].get<int64_t>(), 0);
+        }
+    }
+
+    // Exit code 1 iff some check failed, and one FAIL line per failure names it.
+    bool any_failed = false;
+    for (const auto& c : report["checks"]) {
+        if (!c["pass"].get<bool>()) {
+            any_failed = true;
+            for (const auto& line : c["failures"])
+                EXPECT_NE(r.err.find("FAIL " + line.get<std::string>()), std::string::npos) << line;
+        }
+    }
+    EXPECT_EQ(r.exit_code, any_failed ? 1 : 0) << r.err;
+    // At the defaults the ranging takes ~63 ms on tsukuba, over the 39 ms budget.
+    EXPECT_FALSE(s["budget_pass"].get<bool>());
+    EXPECT_GT(s["frame_time_ms"]["max"].get<double>(), 39.0);
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("FAIL budget: firmware frame 0"), std::string::npos) << r.err;
+    EXPECT_EQ(report["verdict"]["exit_code"], r.exit_code);
+
+    // frames.csv: a header and a row per published frame.
+    const std::string csv = slurp((out / "frames.csv").string());
+    EXPECT_EQ(csv.rfind("index,", 0), 0u);
+    EXPECT_EQ(count_lines(csv), frames + 1);
+    EXPECT_TRUE(fs::exists(out / "report.md"));
+    for (const auto& e : fs::directory_iterator(out))
+        EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+TEST(RunCli, TwoRunsGiveTheSameReportOutsideHostAndTheSameCsv) {
+    const fs::path a = fresh_dir("repeat_a");
+    const fs::path b = fresh_dir("repeat_b");
+    const RunResult ra = run_default(a, "repeat_a");
+    const RunResult rb = run_default(b, "repeat_b");
+    EXPECT_EQ(ra.exit_code, rb.exit_code);
+    nlohmann::json ja = nlohmann::json::parse(slurp((a / "report.json").string()));
+    nlohmann::json jb = nlohmann::json::parse(slurp((b / "report.json").string()));
+    ja.erase("host");
+    jb.erase("host");
+    EXPECT_EQ(ja.dump(), jb.dump());
+    EXPECT_EQ(slurp((a / "frames.csv").string()), slurp((b / "frames.csv").string()));
+    EXPECT_EQ(slurp((a / "report.md").string()), slurp((b / "report.md").string()));
+}
+
+TEST(RunCli, UnknownSetNameExits2WithASuggestion) {
+    const fs::path out = fresh_dir("bad_set");
+    const RunResult r = run_dm642tb(
+        {"run", kDefaultScenario, "--set", "run.frame=3", "--out", out.string()}, "bad_set");
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("did you mean"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out / "report.json"));
+}
+
+TEST(RunCli, MissingScenarioExits2NamingTheFile) {
+    const fs::path out = fresh_dir("missing");
+    const std::string missing = (out / "no_such_scenario.yaml").string();
+    const RunResult r = run_dm642tb({"run", missing, "--out", out.string()}, "missing");
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("no_such_scenario.yaml"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out / "report.json"));
+}
+
+}  // namespace
+}  // namespace dm642
