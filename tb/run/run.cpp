@@ -29,6 +29,9 @@ constexpr double kFramePeriodMs = 40.0;  // 25 frames/s: two PAL fields per fram
 // After the last frame: the right camera's phase, then the last pair's ranging (~64 ms at the
 // defaults) and its publication must fit.
 constexpr double kTailMarginMs = 150.0;
+// Beyond that, while the firmware still has a pair to finish: steps and their limit.
+constexpr double kExtraStepMs = 10.0;
+constexpr double kMaxExtraMs = 5000.0;
 
 const char* fifo_name(unsigned f) {
     static const char* names[] = {"Y", "Cb", "Cr"};
@@ -140,6 +143,19 @@ int run_scenario(const RunOptions& options) {
     const double sim_ms =
         kFramePeriodMs * static_cast<double>(frames) + max_phase_ms + kTailMarginMs;
     sc_core::sc_start(sc_core::sc_time(sim_ms, sc_core::SC_MS));
+    // A slow ranging (an overloaded bus) can still be running, or a captured pair waiting:
+    // every completed pair is either published or dropped once the task is done, so keep
+    // going in short steps until it is, bounded so a stuck task cannot hang the run.
+    auto pending = [&firmware]() {
+        const uint64_t pairs = std::min(firmware.fields_completed(0), firmware.fields_completed(1));
+        return firmware.frames_published() + firmware.frames_dropped() < pairs;
+    };
+    for (double extra_ms = 0; pending() && extra_ms < kMaxExtraMs; extra_ms += kExtraStepMs)
+        sc_core::sc_start(sc_core::sc_time(kExtraStepMs, sc_core::SC_MS));
+    if (pending())
+        std::cerr << fmt::format(
+            "dm642tb: warning: the ranging task still had work {:.0f} ms after the last frame\n",
+            kTailMarginMs + kMaxExtraMs);
     progress("done:");
     const double wall = wall_s();
 
