@@ -6,6 +6,13 @@
 #include "kernels/errors.h"
 #include "tb/cli/commands.h"
 
+// libsystemc's own main() references sc_main, so a binary that links the kernel must define
+// one. dm642tb has its own main() and `run` calls sc_start directly (one run per process), so
+// this is never called; the test executables define their own (tests/support).
+extern "C" int sc_main(int, char**) {
+    return dm642::cli::kExitInternalError;
+}
+
 int main(int argc, char** argv) {
     using namespace dm642::cli;
     CLI::App app{"dm642tb - virtual DM642 stereo range-finding testbench"};

@@ -218,10 +218,3 @@ int run_scenario(const RunOptions& options) {
 }
 
 }  // namespace dm642
-
-// libsystemc's own main() references sc_main, so any binary that links the kernel needs one.
-// dm642tb has its own main() and calls sc_start directly (one run per process), so this is
-// never called; weak, so the test executables' sc_main (tests/support) takes precedence.
-__attribute__((weak)) int sc_main(int, char**) {
-    return 3;  // kExitInternalError: reaching this is a bug
-}
