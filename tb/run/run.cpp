@@ -194,8 +194,14 @@ int run_scenario(const RunOptions& options) {
     for (const CheckResult& c : checks) {
         if (!c.pass) {
             exit_code = 1;
-            for (const std::string& line : c.failures)
-                std::cerr << "dm642tb: FAIL " << line << "\n";
+            // The first few occurrences name component and time; report.json keeps them all.
+            constexpr size_t kShown = 3;
+            for (size_t i = 0; i < c.failures.size() && i < kShown; ++i)
+                std::cerr << "dm642tb: FAIL " << c.failures[i] << "\n";
+            if (c.failures.size() > kShown) {
+                std::cerr << "dm642tb: FAIL " << c.name << ": " << c.failures.size() - kShown
+                          << " more (report.json checks[].failures)\n";
+            }
         }
     }
 
