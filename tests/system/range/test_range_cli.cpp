@@ -1,7 +1,9 @@
 // `dm642tb range` and `dm642tb calibrate` end to end: the binary is spawned, its exit code,
 // stderr and output files are checked.
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
+#include "tests/support/cli_runner.h"
 
 #include <algorithm>
 #include <cctype>
@@ -32,50 +34,10 @@ const std::string kTsukuba = kData + "/middlebury2001/tsukuba/";
 // (docs/range.md has the measurement).
 constexpr double kTsukubaMinGoodShare = 0.90;  // measured 95.0 % (2026-12-13)
 
-struct RunResult {
-    int exit_code = -1;
-    std::string out;
-    std::string err;
-};
-
-std::string quote(const std::string& s) {
-    std::string q = "'";
-    for (char c : s)
-        q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
-}
-
-std::string slurp(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-// Runs dm642tb with the arguments; stdout/stderr go to files next to the test's outputs.
-RunResult run_dm642tb(const std::vector<std::string>& args, const std::string& tag) {
-    const fs::path dir = fs::path(DM642_SYSTEM_OUT) / "logs";
-    fs::create_directories(dir);
-    const std::string out = (dir / (tag + ".out")).string();
-    const std::string err = (dir / (tag + ".err")).string();
-    std::string command = quote(DM642TB_BINARY);
-    for (const auto& a : args)
-        command += " " + quote(a);
-    command += " >" + quote(out) + " 2>" + quote(err);
-    const int status = std::system(command.c_str());
-    RunResult r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
-}
-
-fs::path fresh_dir(const std::string& name) {
-    const fs::path dir = fs::path(DM642_SYSTEM_OUT) / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
+using dm642::testing::fresh_dir;
+using dm642::testing::run_dm642tb;
+using dm642::testing::RunResult;
+using dm642::testing::slurp;
 
 void expect_no_temporaries(const fs::path& dir) {
     for (const auto& e : fs::directory_iterator(dir)) {
