@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 #include <sys/resource.h>
-#include <yaml-cpp/yaml.h>
 #include <opencv2/imgcodecs.hpp>
 #include <systemc>
 
@@ -36,17 +35,6 @@ constexpr double kMaxExtraMs = 5000.0;
 const char* fifo_name(unsigned f) {
     static const char* names[] = {"Y", "Cb", "Cr"};
     return names[f];
-}
-
-// Whether the scenario file writes expect.max_drops: the loader defaults it to 0, but a run
-// only gates on drops the scenario asked for (docs/report-format.md).
-bool writes_max_drops(const std::string& path) {
-    try {
-        const YAML::Node root = YAML::LoadFile(path);
-        return root["expect"] && root["expect"].IsMap() && root["expect"]["max_drops"];
-    } catch (const YAML::Exception&) {
-        return false;  // load_scenario already accepted the file
-    }
 }
 
 double peak_rss_mb() {
@@ -185,8 +173,7 @@ int run_scenario(const RunOptions& options) {
     }
     obs.max_overruns = scenario.expect.max_overruns;
     obs.max_races = scenario.expect.max_races;
-    if (writes_max_drops(scenario.path))
-        obs.max_drops = scenario.expect.max_drops;
+    obs.max_drops = scenario.expect.max_drops;
     obs.accuracy_pct = scenario.expect.accuracy_pct;
 
     const std::vector<CheckResult> checks = run_checks(obs);

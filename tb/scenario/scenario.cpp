@@ -598,7 +598,10 @@ private:
             }
         };
         limit("max_overruns", e.max_overruns);
-        limit("max_drops", e.max_drops);
+        if (node["max_drops"]) {
+            e.max_drops = static_cast<uint64_t>(
+                r_.integer_in(node["max_drops"], "expect.max_drops", 0, 1000000000));
+        }
         limit("max_races", e.max_races);
         if (node["accuracy_pct"]) {
             e.accuracy_pct = r_.number_in(node["accuracy_pct"], "expect.accuracy_pct", 0, 100, "%");
@@ -874,7 +877,7 @@ nlohmann::json scenario_to_json(const Scenario& s) {
         j["platform"] = json::object();
     }
     json e = {{"max_overruns", s.expect.max_overruns},
-              {"max_drops", s.expect.max_drops},
+              {"max_drops", s.expect.max_drops ? json(*s.expect.max_drops) : json(nullptr)},
               {"max_races", s.expect.max_races},
               {"exit_code", s.expect.exit_code}};
     e["budget_ms"] = s.expect.budget_ms ? json(*s.expect.budget_ms) : json(nullptr);

@@ -112,7 +112,7 @@ struct Fault {
 struct ScenarioExpect {
     std::optional<double> budget_ms;  // sets budget.frame_ms (platform and --set may override)
     uint64_t max_overruns = 0;
-    uint64_t max_drops = 0;
+    std::optional<uint64_t> max_drops;  // none = drops are reported, not gated
     uint64_t max_races = 0;
     std::optional<double> accuracy_pct;  // needs ground truth
     int exit_code = 0;                   // 0 = every check passes, 1 = a check fails
