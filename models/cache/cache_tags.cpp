@@ -192,10 +192,16 @@ LevelMisses estimate_level_misses(const CacheGeometry& g, const StreamPattern& p
     return m;
 }
 
-StreamMissEstimate estimate_stream_misses(const CacheGeometry& l1, const CacheGeometry& l2,
-                                          const StreamPattern& pattern, bool l2_cached) {
+namespace {
+
+// Both levels from one per-level estimator: the L2 sees only what the L1 missed, and on later
+// passes only the lines the L1 lost.
+template <typename Pattern, typename LevelEstimate>
+StreamMissEstimate estimate_two_levels(const CacheGeometry& l1, const CacheGeometry& l2,
+                                       const Pattern& pattern, bool l2_cached,
+                                       LevelEstimate level_misses) {
     StreamMissEstimate e;
-    const LevelMisses m1 = estimate_level_misses(l1, pattern);
+    const LevelMisses m1 = level_misses(l1, pattern);
     e.l1d_misses = m1.misses;
     e.lines_per_pass_l1 = m1.lines_per_pass;
     e.l1_fits = m1.overflow_lines == 0;
@@ -203,13 +209,19 @@ StreamMissEstimate estimate_stream_misses(const CacheGeometry& l1, const CacheGe
         e.l2_fits = true;
         return e;
     }
-    const LevelMisses m2 = estimate_level_misses(l2, pattern);
+    const LevelMisses m2 = level_misses(l2, pattern);
     e.lines_per_pass_l2 = m2.lines_per_pass;
     e.l2_fits = m2.overflow_lines == 0;
-    // The L2 is asked again on later passes only for lines the L1 lost.
     const uint64_t later_passes = pattern.passes > 0 ? pattern.passes - 1 : 0;
     e.l2_misses = m2.lines_per_pass + (e.l1_fits ? 0 : later_passes * m2.overflow_lines);
     return e;
+}
+
+}  // namespace
+
+StreamMissEstimate estimate_stream_misses(const CacheGeometry& l1, const CacheGeometry& l2,
+                                          const StreamPattern& pattern, bool l2_cached) {
+    return estimate_two_levels(l1, l2, pattern, l2_cached, estimate_level_misses);
 }
 
 LevelMisses estimate_block_level_misses(const CacheGeometry& g, const BlockPattern& p) {
@@ -255,21 +267,7 @@ LevelMisses estimate_block_level_misses(const CacheGeometry& g, const BlockPatte
 
 StreamMissEstimate estimate_block_misses(const CacheGeometry& l1, const CacheGeometry& l2,
                                          const BlockPattern& pattern, bool l2_cached) {
-    StreamMissEstimate e;
-    const LevelMisses m1 = estimate_block_level_misses(l1, pattern);
-    e.l1d_misses = m1.misses;
-    e.lines_per_pass_l1 = m1.lines_per_pass;
-    e.l1_fits = m1.overflow_lines == 0;
-    if (!l2_cached || l2.size_bytes == 0 || m1.misses == 0) {
-        e.l2_fits = true;
-        return e;
-    }
-    const LevelMisses m2 = estimate_block_level_misses(l2, pattern);
-    e.lines_per_pass_l2 = m2.lines_per_pass;
-    e.l2_fits = m2.overflow_lines == 0;
-    const uint64_t later_passes = pattern.passes > 0 ? pattern.passes - 1 : 0;
-    e.l2_misses = m2.lines_per_pass + (e.l1_fits ? 0 : later_passes * m2.overflow_lines);
-    return e;
+    return estimate_two_levels(l1, l2, pattern, l2_cached, estimate_block_level_misses);
 }
 
 double stream_stall_cycles(const StreamMissEstimate& e, const MissPenalties& p) {
