@@ -7,7 +7,9 @@ file(GLOB DM642_TB_SOURCES CONFIGURE_DEPENDS
     ${CMAKE_CURRENT_SOURCE_DIR}/scenario/*.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/check/*.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/run/*.cpp
-    ${CMAKE_CURRENT_SOURCE_DIR}/report/*.cpp)
+    ${CMAKE_CURRENT_SOURCE_DIR}/report/*.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/compare/*.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/sweep/*.cpp)
 list(REMOVE_ITEM DM642_TB_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
 add_library(dm642_tb STATIC ${DM642_TB_SOURCES})
 target_include_directories(dm642_tb PUBLIC ${PROJECT_SOURCE_DIR})
