@@ -136,7 +136,15 @@ public:
     // troughs of the saw-tooth), at the read's time; for FIFO-fill counter tracks.
     using FillObserver =
         std::function<void(VpFifo fifo, const sc_core::sc_time& t, uint32_t level)>;
-    void set_fill_observer(FillObserver observer) { fill_observer_ = std::move(observer); }
+    // Several observers may listen (timeline, waves, report plots), called in the order added.
+    void add_fill_observer(FillObserver observer) {
+        fill_observers_.push_back(std::move(observer));
+    }
+    // Replaces every observer with this one.
+    void set_fill_observer(FillObserver observer) {
+        fill_observers_.clear();
+        add_fill_observer(std::move(observer));
+    }
     uint32_t fifo_capacity(VpFifo f) const { return fifos_[idx(f)].capacity; }
     uint32_t fifo_threshold(VpFifo f) const { return fifos_[idx(f)].threshold; }
     // Level at time t >= the last processed time (earlier t gives the current level).
@@ -237,7 +245,7 @@ private:
     uint32_t field_lines_ = 0;
     uint32_t field_events_start_ = 0;
     Stats stats_;
-    FillObserver fill_observer_;
+    std::vector<FillObserver> fill_observers_;
 };
 
 }  // namespace dm642
