@@ -375,9 +375,16 @@ void RangingFirmware::range_pair(TaskContext& ctx, uint64_t pair, uint64_t dropp
     res.ranging_ms = static_cast<double>(res.htime_ticks) / ctx.clk_countspms();
     res.features = work.feature_pixels;
     res.valid_points = work.valid_after_lr;
-    if (fw_.keep_maps) {
+    const bool keep_stages = res.index < fw_.keep_stage_frames;
+    if (fw_.keep_maps || keep_stages) {
         res.disparity = disparity.clone();
         res.left = left;
+    }
+    if (keep_stages) {
+        // Fresh Mats of this frame: no copy needed, nothing writes them after this point.
+        res.raw_disparity = raw;
+        res.after_confidence = after_conf;
+        res.right = right;
     }
 
     // The pair is released once the result is computed: from here the EDMA may refill it.

@@ -58,8 +58,14 @@ struct FrameResult {
     // Cycles of HWIs (CLK tick, EDMA ISR, entry/exit included) that ran between the two
     // CLK_gethtime calls: the preemption inside the measured window.
     uint64_t preempted_cycles = 0;
-    cv::Mat disparity;  // final map (CV_32FC1), only with Config::keep_maps
-    cv::Mat left;       // the captured Y field the task read (CV_8UC1), only with keep_maps
+    cv::Mat disparity;  // final map (CV_32FC1), with keep_maps or keep_stage_frames
+    cv::Mat left;       // the captured Y field the task read (CV_8UC1), same condition
+    // The paper's Fig. 9 steps and the right field, only for the first keep_stage_frames
+    // results: matching alone, then after the confidence filter (CV_32FC1, kNoDisparity
+    // where none); the right Y field (CV_8UC1).
+    cv::Mat raw_disparity;
+    cv::Mat after_confidence;
+    cv::Mat right;
 };
 
 struct BufferRace {
@@ -85,6 +91,10 @@ public:
         // Cycles of the ISR body besides its four CIPR bus accesses (bookkeeping, posts).
         uint64_t isr_body_cycles = 100;
         bool keep_maps = false;  // copy the disparity map and the left field into results
+        // Results 0 .. keep_stage_frames-1 also keep the intermediate maps and the right field
+        // (the report's Fig. 9 images and its host re-run); a count, not a flag, so a long run
+        // does not hold a map per frame.
+        uint64_t keep_stage_frames = 0;
         // Issue each kernel's external L2 line fills through the EMIF while it runs, so they
         // compete with the capture EDMA and the background traffic (c64x.l2_fills_via_emif);
         // off: charge the cost model's idle-bus estimate instead.

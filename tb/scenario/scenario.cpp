@@ -367,28 +367,39 @@ private:
     // ----- ground truth
     void ground_truth(const YAML::Node& node) {
         r_.require_map(node, "ground_truth");
-        r_.check_keys_suggest(node, "ground_truth", {"distance_cm", "disparity"});
+        r_.check_keys_suggest(node, "ground_truth",
+                              {"distance_cm", "disparity", "reference_cm", "reference_ms"});
         GroundTruth& g = s_.ground_truth;
         if (!node["distance_cm"] && !node["disparity"])
             r_.fail(node, "ground_truth", "expected distance_cm or disparity (or both)");
-        if (node["distance_cm"]) {
-            const YAML::Node d = node["distance_cm"];
-            if (d.IsScalar()) {
-                g.distance_cm.push_back(distance(d, "ground_truth.distance_cm"));
-            } else if (d.IsSequence()) {
-                if (d.size() != s_.frames.count && d.size() != s_.frames.distinct) {
-                    r_.fail(d, "ground_truth.distance_cm",
-                            "expected one value or a list of " + std::to_string(s_.frames.count) +
-                                " (one per frame) or " + std::to_string(s_.frames.distinct) +
-                                " (one per distinct frame), got " + std::to_string(d.size()));
-                }
-                for (size_t i = 0; i < d.size(); ++i) {
-                    g.distance_cm.push_back(
-                        distance(d[i], "ground_truth.distance_cm[" + std::to_string(i) + "]"));
-                }
-            } else {
-                r_.fail(d, "ground_truth.distance_cm", "expected a number or a list of numbers");
-            }
+        if (node["distance_cm"])
+            per_frame_distances(node["distance_cm"], "ground_truth.distance_cm", g.distance_cm);
+        if (node["reference_cm"]) {
+            if (!node["distance_cm"])
+                r_.fail(node["reference_cm"], "ground_truth.reference_cm",
+                        "needs ground_truth.distance_cm (the reference is shown beside it)");
+            per_frame_distances(node["reference_cm"], "ground_truth.reference_cm", g.reference_cm);
+        }
+        if (node["reference_ms"]) {
+            const YAML::Node d = node["reference_ms"];
+            const std::string field = "ground_truth.reference_ms";
+            r_.require_map(d, field);
+            r_.check_keys_suggest(d, field, {"dsp", "pc"});
+            auto times = [&](const char* key, std::vector<double>& out) {
+                const YAML::Node t = d[key];
+                if (!t)
+                    return;
+                const std::string f = field + "." + key;
+                if (!t.IsSequence() || t.size() == 0)
+                    r_.fail(t, f, "expected a non-empty list of times in ms");
+                for (size_t i = 0; i < t.size(); ++i)
+                    out.push_back(
+                        r_.number_in(t[i], f + "[" + std::to_string(i) + "]", 0.000001, 1e9, "ms"));
+            };
+            times("dsp", g.reference_dsp_ms);
+            times("pc", g.reference_pc_ms);
+            if (g.reference_dsp_ms.empty() && g.reference_pc_ms.empty())
+                r_.fail(d, field, "expected dsp or pc (or both)");
         }
         if (node["disparity"]) {
             const YAML::Node d = node["disparity"];
@@ -419,6 +430,25 @@ private:
             values.setTo(-1.0f, raw == 0);
             g.disparity = values;
             g.disparity_file = path;
+        }
+    }
+
+    // One value, or one per frame of the sequence, or one per distinct frame.
+    void per_frame_distances(const YAML::Node& d, const std::string& field,
+                             std::vector<double>& out) {
+        if (d.IsScalar()) {
+            out.push_back(distance(d, field));
+        } else if (d.IsSequence()) {
+            if (d.size() != s_.frames.count && d.size() != s_.frames.distinct) {
+                r_.fail(d, field,
+                        "expected one value or a list of " + std::to_string(s_.frames.count) +
+                            " (one per frame) or " + std::to_string(s_.frames.distinct) +
+                            " (one per distinct frame), got " + std::to_string(d.size()));
+            }
+            for (size_t i = 0; i < d.size(); ++i)
+                out.push_back(distance(d[i], field + "[" + std::to_string(i) + "]"));
+        } else {
+            r_.fail(d, field, "expected a number or a list of numbers");
         }
     }
 
@@ -819,6 +849,12 @@ nlohmann::json scenario_to_json(const Scenario& s) {
     json gt = json::object();
     if (s.ground_truth.has_distance())
         gt["distance_cm"] = s.ground_truth.distance_cm;
+    if (!s.ground_truth.reference_cm.empty())
+        gt["reference_cm"] = s.ground_truth.reference_cm;
+    if (!s.ground_truth.reference_dsp_ms.empty())
+        gt["reference_ms"]["dsp"] = s.ground_truth.reference_dsp_ms;
+    if (!s.ground_truth.reference_pc_ms.empty())
+        gt["reference_ms"]["pc"] = s.ground_truth.reference_pc_ms;
     if (s.ground_truth.has_disparity()) {
         gt["disparity"] = {{"file", s.ground_truth.disparity_file},
                            {"scale", s.ground_truth.disparity_scale}};

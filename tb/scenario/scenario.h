@@ -67,11 +67,23 @@ struct GroundTruth {
     double disparity_scale = 0;
     cv::Mat disparity;  // CV_32FC1, -1 where unknown
 
+    // Another measurement of the same frames to show beside ours (the paper's Table 2
+    // "measured distance"), same per-frame rules as distance_cm; reported, never gated.
+    std::vector<double> reference_cm;
+    // Another system's ranging times (the paper's Table 3: DSP/BIOS and general-PC columns,
+    // ms per run); reported beside ours, never gated.
+    std::vector<double> reference_dsp_ms;
+    std::vector<double> reference_pc_ms;
+
     bool has_distance() const { return !distance_cm.empty(); }
     bool has_disparity() const { return !disparity_file.empty(); }
     // The distance of frame k (has_distance() only).
     double distance_for_frame(uint64_t k) const {
         return distance_cm.size() == 1 ? distance_cm[0] : distance_cm[k % distance_cm.size()];
+    }
+    // reference_cm of frame k (non-empty reference_cm only).
+    double reference_for_frame(uint64_t k) const {
+        return reference_cm.size() == 1 ? reference_cm[0] : reference_cm[k % reference_cm.size()];
     }
 };
 

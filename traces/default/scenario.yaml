@@ -19,6 +19,11 @@ timing:
 ground_truth:
   # Left-view GT in source pixels, grey / 16, 0 = unknown (tests/data/README.md section 4).
   disparity: {file: ../../tests/data/middlebury2001/tsukuba/groundtruth.png, scale: 16}
+  # The paper's ten ranging times (Table 3: DSP/BIOS on the DM642 and the general PC, ms),
+  # shown beside ours in report.md; not gated.
+  reference_ms:
+    dsp: [39.44, 39.52, 39.07, 39.34, 39.05, 39.54, 39.17, 39.51, 39.10, 39.30]
+    pc: [751.233, 751.011, 750.971, 751.145, 751.397, 751.215, 751.127, 750.921, 750.965, 751.263]
 platform:
   # The paper's parameters (4.1, 2), written out although they are the defaults, so the
   # scenario states what it measures.

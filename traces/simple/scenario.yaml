@@ -23,6 +23,9 @@ timing:
 calibration: calibration.yaml
 ground_truth:
   distance_cm: [120, 107, 91, 90, 82, 81, 75, 73, 67, 64]
+  # The paper's own measurement of each distance (Table 2, "Measured distance/(cm)"), shown
+  # beside ours in report.md; not gated.
+  reference_cm: [119.54, 106.50, 90.75, 89.69, 81.67, 81.18, 75.22, 73.20, 66.66, 64.31]
 platform:
   # Table 2's own parallaxes reach 125 px at full width, 62.5 px captured: beyond the paper's
   # 0..48 search range (see README.md). The range is widened so every distance is measurable.
