@@ -461,16 +461,33 @@ inline void select8(const int16_t* base, ptrdiff_t step, int klo, int khi, const
     // Pass 2: the first index holding the minimum (idx counts the indices before the first
     // equality) and, for the uniqueness test, how many of 0..khi are above the limit (padding
     // counts as above).
-    alignas(16) int16_t lim[8];
     const int u = std::max(0, uniqueness_pct);
-    for (int l = 0; l < 8; ++l) {
-        // min * (100 + u) < 2^31 for u <= 60000 (min <= 32767): int arithmetic is exact there.
-        const int64_t limit = u <= 60000 ? static_cast<int64_t>(out.min[l] * (100 + u) / 100)
-                                         : static_cast<int64_t>(out.min[l]) * (100 + u) / 100;
-        lim[l] = static_cast<int16_t>(std::min<int64_t>(limit, 32767));
-        out.lim[l] = lim[l];
+    __m128i limv;
+    if (u <= 60000) {
+        // min(floor(min * (100 + u) / 100), 32767) in 8 lanes: the product (< 2^31) from the
+        // 16-bit halves, the quotient by a double division truncated, which is exact: a
+        // quotient of integers below 2^31 by 100 is an integer or at least 0.01 away from one,
+        // far beyond the division's rounding error; packs saturates to 32767.
+        const __m128i f = _mm_set1_epi16(static_cast<int16_t>(100 + u));
+        const __m128i lo = _mm_mullo_epi16(mn, f);
+        const __m128i hi = _mm_mulhi_epu16(mn, f);
+        const __m128d hundred = _mm_set1_pd(100.0);
+        auto div100 = [&](__m128i prod) {  // 4 int32 lanes
+            const __m128i q0 = _mm_cvttpd_epi32(_mm_div_pd(_mm_cvtepi32_pd(prod), hundred));
+            const __m128i q1 = _mm_cvttpd_epi32(_mm_div_pd(
+                _mm_cvtepi32_pd(_mm_shuffle_epi32(prod, _MM_SHUFFLE(1, 0, 3, 2))), hundred));
+            return _mm_unpacklo_epi64(q0, q1);
+        };
+        limv =
+            _mm_packs_epi32(div100(_mm_unpacklo_epi16(lo, hi)), div100(_mm_unpackhi_epi16(lo, hi)));
+        _mm_store_si128(reinterpret_cast<__m128i*>(out.lim), limv);
+    } else {
+        for (int l = 0; l < 8; ++l) {
+            const int64_t limit = static_cast<int64_t>(out.min[l]) * (100 + u) / 100;
+            out.lim[l] = static_cast<int16_t>(std::min<int64_t>(limit, 32767));
+        }
+        limv = _mm_load_si128(reinterpret_cast<const __m128i*>(out.lim));
     }
-    const __m128i limv = _mm_load_si128(reinterpret_cast<const __m128i*>(lim));
     __m128i gt = zero;
     __m128i seen = zero;
     __m128i idx = zero;
@@ -646,10 +663,135 @@ MatchStats match(const cv::Mat& ref, const cv::Mat& other, const cv::Mat& mask,
     const int xs1 = w - 1 - r;  // last
     alignas(16) int16_t kmax[8];
     Lanes lanes;
+    // The per-pixel decisions of 8 lanes after select8, vectorised: the same integer tests and
+    // the same single-precision parabola as the scalar loop below (which handles the block
+    // that ends past the row), so the results are bit-identical; out holds the block's 8
+    // output pixels, and lanes that do not match keep their value.
+    auto finish8 = [&](const int16_t* base, ptrdiff_t step, int khi, __m128i n16, float* out,
+                       MatchStats& st) {
+        const __m128i zero = _mm_setzero_si128();
+        const __m128i ones = _mm_cmpeq_epi16(zero, zero);
+        alignas(16) int16_t cm1[8];
+        alignas(16) int16_t cp1[8];
+        for (int l = 0; l < 8; ++l) {
+            // Neighbour indices clamped to 0..khi, rows select8 read in every lane: the reads
+            // stay inside the table, and the masks below drop the lanes whose neighbour is
+            // outside their own range.
+            const int b = lanes.idx[l];
+            const int km = b > 0 ? b - 1 : 0;
+            const int kp = b < khi ? b + 1 : khi;
+            cm1[l] = base[l + km * step];
+            cp1[l] = base[l + kp * step];
+        }
+        const __m128i best = _mm_load_si128(reinterpret_cast<const __m128i*>(lanes.idx));
+        const __m128i m = _mm_load_si128(reinterpret_cast<const __m128i*>(lanes.min));
+        const __m128i cm = _mm_load_si128(reinterpret_cast<const __m128i*>(cm1));
+        const __m128i cp = _mm_load_si128(reinterpret_cast<const __m128i*>(cp1));
+        const __m128i valid = _mm_cmpgt_epi16(n16, zero);
+        const __m128i has_m1 = _mm_cmpgt_epi16(best, zero);
+        const __m128i has_p1 = _mm_cmpgt_epi16(_mm_sub_epi16(n16, _mm_set1_epi16(1)), best);
+        __m128i ok = valid;
+        if (p.uniqueness_pct > 0) {
+            const __m128i lim = _mm_load_si128(reinterpret_cast<const __m128i*>(lanes.lim));
+            const __m128i gt = _mm_load_si128(reinterpret_cast<const __m128i*>(lanes.gt));
+            // Costs <= lim among 0..n-1, less the minimum itself and its two neighbours (the
+            // masks are -1 where a neighbour is close, so adding them subtracts 1).
+            __m128i close = _mm_sub_epi16(_mm_set1_epi16(static_cast<int16_t>(khi)), gt);
+            close = _mm_add_epi16(
+                close, _mm_and_si128(has_m1, _mm_xor_si128(_mm_cmpgt_epi16(cm, lim), ones)));
+            close = _mm_add_epi16(
+                close, _mm_and_si128(has_p1, _mm_xor_si128(_mm_cmpgt_epi16(cp, lim), ones)));
+            ok = _mm_andnot_si128(_mm_cmpgt_epi16(close, zero), valid);
+        }
+        const unsigned valid_bits =
+            static_cast<unsigned>(_mm_movemask_epi8(_mm_packs_epi16(valid, zero)));
+        const unsigned ok_bits =
+            static_cast<unsigned>(_mm_movemask_epi8(_mm_packs_epi16(ok, zero)));
+        st.searches += __builtin_popcount(valid_bits);
+        if (ok_bits == 0)
+            return;
+        st.matches += __builtin_popcount(ok_bits);
+        const __m128i dmin = _mm_set1_epi32(p.min_disparity);
+        __m128 d[2] = {_mm_cvtepi32_ps(_mm_add_epi32(_mm_unpacklo_epi16(best, zero), dmin)),
+                       _mm_cvtepi32_ps(_mm_add_epi32(_mm_unpackhi_epi16(best, zero), dmin))};
+        if (p.subpixel) {
+            // parabola_offset_15bit in 4 lanes at a time; where the fit does not apply the
+            // lane adds +0.0f, which leaves d (>= 0) unchanged, as the scalar skip does.
+            const __m128i fit = _mm_and_si128(has_m1, has_p1);
+            const __m128i fit32[2] = {_mm_unpacklo_epi16(fit, fit), _mm_unpackhi_epi16(fit, fit)};
+            const __m128i cm32[2] = {_mm_unpacklo_epi16(cm, zero), _mm_unpackhi_epi16(cm, zero)};
+            const __m128i cp32[2] = {_mm_unpacklo_epi16(cp, zero), _mm_unpackhi_epi16(cp, zero)};
+            const __m128i m32[2] = {_mm_unpacklo_epi16(m, zero), _mm_unpackhi_epi16(m, zero)};
+            for (int h = 0; h < 2; ++h) {
+                const __m128i denom =
+                    _mm_sub_epi32(_mm_add_epi32(cm32[h], cp32[h]), _mm_add_epi32(m32[h], m32[h]));
+                const __m128i strict =
+                    _mm_andnot_si128(_mm_or_si128(_mm_cmpgt_epi32(m32[h], cm32[h]),
+                                                  _mm_cmpgt_epi32(m32[h], cp32[h])),
+                                     _mm_cmpgt_epi32(denom, _mm_setzero_si128()));
+                const __m128 offset = _mm_div_ps(_mm_cvtepi32_ps(_mm_sub_epi32(cm32[h], cp32[h])),
+                                                 _mm_cvtepi32_ps(_mm_add_epi32(denom, denom)));
+                d[h] = _mm_add_ps(
+                    d[h], _mm_and_ps(_mm_castsi128_ps(_mm_and_si128(fit32[h], strict)), offset));
+            }
+        }
+        const __m128i ok32[2] = {_mm_unpacklo_epi16(ok, ok), _mm_unpackhi_epi16(ok, ok)};
+        for (int h = 0; h < 2; ++h) {
+            const __m128 keep = _mm_loadu_ps(out + 4 * h);
+            const __m128 sel = _mm_castsi128_ps(ok32[h]);
+            _mm_storeu_ps(out + 4 * h, _mm_or_ps(_mm_and_ps(sel, d[h]), _mm_andnot_ps(sel, keep)));
+        }
+    };
     // Selection over the 8-column block starting at x0 (a multiple of 8) for one view;
     // active(x) says whether lane x searches, n(x) its number of disparities.
+    const __m128i lane16 = _mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7);
+    // Lane set-up in 16-bit lanes needs every column index below 2^15.
+    const bool vector_lanes = w < 16384;
     auto run_view = [&](int x0, bool right_view, const uint8_t* active, float* out,
                         MatchStats& st) {
+        const int16_t* base = vt.data() + x0 + (right_view ? p.min_disparity : 0);
+        const ptrdiff_t step = right_view ? vs + 1 : vs;
+        if (vector_lanes && x0 + 8 <= w) {
+            // range_count and the activity test of the scalar loop below, for 8 lanes.
+            const __m128i zero = _mm_setzero_si128();
+            const __m128i xv = _mm_add_epi16(_mm_set1_epi16(static_cast<int16_t>(x0)), lane16);
+            const __m128i inside =
+                _mm_and_si128(_mm_cmpgt_epi16(xv, _mm_set1_epi16(static_cast<int16_t>(xs0 - 1))),
+                              _mm_cmpgt_epi16(_mm_set1_epi16(static_cast<int16_t>(xs1 + 1)), xv));
+            const __m128i idle8 = _mm_cmpeq_epi8(
+                _mm_loadl_epi64(reinterpret_cast<const __m128i*>(active + x0)), zero);
+            const __m128i idle = _mm_unpacklo_epi8(idle8, idle8);
+            const __m128i reach =
+                right_view ? _mm_sub_epi16(_mm_set1_epi16(static_cast<int16_t>(w - 1 - r)), xv)
+                           : _mm_sub_epi16(xv, _mm_set1_epi16(static_cast<int16_t>(r)));
+            const __m128i n = _mm_sub_epi16(
+                _mm_min_epi16(_mm_set1_epi16(static_cast<int16_t>(p.max_disparity)), reach),
+                _mm_set1_epi16(static_cast<int16_t>(p.min_disparity - 1)));
+            const __m128i valid =
+                _mm_andnot_si128(idle, _mm_and_si128(inside, _mm_cmpgt_epi16(n, zero)));
+            if (_mm_movemask_epi8(valid) == 0)
+                return;
+            const __m128i last = _mm_sub_epi16(n, _mm_set1_epi16(1));
+            const __m128i kmaxv =
+                _mm_or_si128(_mm_and_si128(valid, last),
+                             _mm_andnot_si128(valid, _mm_set1_epi16(static_cast<int16_t>(nd - 1))));
+            _mm_store_si128(reinterpret_cast<__m128i*>(kmax), kmaxv);
+            // Invalid lanes hold nd - 1 in lo and 0 in hi: neutral for the scalar loop's klo
+            // (starts at nd - 1) and khi (starts at 0).
+            __m128i lo = kmaxv;
+            __m128i hi = _mm_and_si128(valid, last);
+            lo = _mm_min_epi16(lo, _mm_shuffle_epi32(lo, _MM_SHUFFLE(1, 0, 3, 2)));
+            hi = _mm_max_epi16(hi, _mm_shuffle_epi32(hi, _MM_SHUFFLE(1, 0, 3, 2)));
+            lo = _mm_min_epi16(lo, _mm_shuffle_epi32(lo, _MM_SHUFFLE(2, 3, 0, 1)));
+            hi = _mm_max_epi16(hi, _mm_shuffle_epi32(hi, _MM_SHUFFLE(2, 3, 0, 1)));
+            lo = _mm_min_epi16(lo, _mm_shufflelo_epi16(_mm_shufflehi_epi16(lo, 0xB1), 0xB1));
+            hi = _mm_max_epi16(hi, _mm_shufflelo_epi16(_mm_shufflehi_epi16(hi, 0xB1), 0xB1));
+            const int klo = static_cast<int16_t>(_mm_cvtsi128_si32(lo));
+            const int khi = static_cast<int16_t>(_mm_cvtsi128_si32(hi));
+            select8(base, step, klo, khi, kmax, p.uniqueness_pct, lanes);
+            finish8(base, step, khi, _mm_and_si128(valid, n), out + x0, st);
+            return;
+        }
         int klo = nd - 1;
         int khi = 0;
         bool any = false;
@@ -673,8 +815,6 @@ MatchStats match(const cv::Mat& ref, const cv::Mat& other, const cv::Mat& mask,
         }
         if (!any)
             return;
-        const int16_t* base = vt.data() + x0 + (right_view ? p.min_disparity : 0);
-        const ptrdiff_t step = right_view ? vs + 1 : vs;
         select8(base, step, klo, khi, kmax, p.uniqueness_pct, lanes);
         for (int l = 0; l < 8; ++l) {
             const int n = lane_n[l];  // 0 where the lane does not search
