@@ -10,3 +10,12 @@ if(DM642_BUILD_BENCHMARKS)
         dm642_target(${name})
     endforeach()
 endif()
+
+# The speed guard that does not flake: callgrind's instruction count of one fixed pipeline run
+# (guard_pipeline) against a committed reference, with the tolerance documented in
+# docs/performance.md "Speed guard". Instructions, not time: the same binary and inputs give
+# the same count whatever else the machine runs. Skipped (exit 77) where valgrind is absent.
+add_executable(guard_pipeline guard_pipeline.cpp)
+target_link_libraries(guard_pipeline PRIVATE dm642_kernels)
+target_compile_definitions(guard_pipeline PRIVATE DM642_TEST_DATA="${DM642_TEST_DATA}")
+dm642_target(guard_pipeline)

@@ -1,0 +1,67 @@
+// The fixed small run of the instruction-count speed guard (tests/bench/callgrind_guard.sh):
+// one Middlebury pair through run_pipeline at the paper's parameters. A warm-up call (another
+// function) first sizes the per-thread scratch, so the measured call is the steady state of a
+// frame sequence; callgrind counts only measured_run (--toggle-collect; noipa keeps GCC from
+// folding the two identical functions into one), which keeps image loading, OpenCV's start-up
+// and the process set-up out of the figure.
+// `guard_pipeline --cpu-class` names the reference line that applies on this CPU;
+// `guard_pipeline PAIR stereobm` measures OpenCV StereoBM (single thread) the same way, for the
+// instruction ratio in docs/performance.md.
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include <opencv2/core/utility.hpp>
+
+#include "kernels/pipeline.h"
+#include "kernels/stereo_eval.h"
+
+namespace {
+
+int64_t one_run(const cv::Mat& left, const cv::Mat& right, bool stereobm) {
+    if (stereobm) {
+        dm642::StereoBMParams params;
+        params.num_disparities =
+            dm642::stereobm_num_disparities(dm642::PipelineParams{}.max_disparity);
+        const cv::Mat d = dm642::run_stereobm(left, right, params);
+        return cv::countNonZero(d > 0);
+    }
+    const dm642::PipelineResult r = dm642::run_pipeline(left, right, dm642::PipelineParams{});
+    return r.workload.valid_after_lr;
+}
+
+__attribute__((noipa)) int64_t warm_up(const cv::Mat& left, const cv::Mat& right, bool bm) {
+    return one_run(left, right, bm);
+}
+
+__attribute__((noipa)) int64_t measured_run(const cv::Mat& left, const cv::Mat& right, bool bm) {
+    return one_run(left, right, bm);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    if (argc > 1 && std::string(argv[1]) == "--cpu-class") {
+        // glibc's and OpenCV's run-time dispatch follow these features (callgrind_guard.sh).
+#if defined(__x86_64__)
+        std::printf("%s\n", __builtin_cpu_supports("avx2") ? "x86_64-avx2" : "x86_64-sse2");
+#else
+        std::printf("other\n");
+#endif
+        return 0;
+    }
+    const std::string name = argc > 1 ? argv[1] : "tsukuba";
+    const bool bm = argc > 2 && std::string(argv[2]) == "stereobm";
+    cv::setNumThreads(1);
+    try {
+        const dm642::MiddleburyPair pair = dm642::load_middlebury_pair(DM642_TEST_DATA, name);
+        warm_up(pair.left, pair.right, bm);
+        const int64_t valid = measured_run(pair.left, pair.right, bm);
+        std::printf("guard_pipeline %s %s: %lld valid disparities\n", name.c_str(),
+                    bm ? "stereobm" : "pipeline", static_cast<long long>(valid));
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "guard_pipeline: %s\n", e.what());
+        return 2;
+    }
+    return 0;
+}
