@@ -9,6 +9,8 @@ Command add_evaluate_command(CLI::App& app);
 Command add_costmodel_command(CLI::App& app);
 Command add_render_simple_command(CLI::App& app);
 Command add_run_command(CLI::App& app);
+Command add_sweep_command(CLI::App& app);
+Command add_sweep_merge_command(CLI::App& app);
 
 std::vector<Command> add_all_commands(CLI::App& app) {
     std::vector<Command> commands;
@@ -19,6 +21,8 @@ std::vector<Command> add_all_commands(CLI::App& app) {
     commands.push_back(add_costmodel_command(app));
     commands.push_back(add_render_simple_command(app));
     commands.push_back(add_run_command(app));
+    commands.push_back(add_sweep_command(app));
+    commands.push_back(add_sweep_merge_command(app));
     return commands;
 }
 

@@ -24,3 +24,10 @@ dm642_add_system_test(system_range SOURCES range/test_range_cli.cpp LIBS dm642_k
 # run/: `dm642tb run` on the default trace (4 frames): exit code vs checks, report keys, frames.csv,
 # byte-identical repeat outside "host", bad --set and missing scenario (exit 2).
 dm642_add_system_test(system_run SOURCES run/test_run_cli.cpp)
+# sweep/: `dm642tb sweep` / `sweep-merge` on the default trace (2 frames, 2x2 grid): shards
+# merged equal the whole sweep, resume, interruption, bad arguments (exit 2).
+dm642_add_system_test(system_sweep SOURCES sweep/test_sweep_cli.cpp TIMEOUT 600)
+add_test(NAME system_sweep.cluster_scripts
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_scripts.sh $<TARGET_FILE:dm642tb>
+                 ${CMAKE_CURRENT_BINARY_DIR}/system_sweep_scripts_out)
+set_tests_properties(system_sweep.cluster_scripts PROPERTIES TIMEOUT 600)
