@@ -62,8 +62,7 @@ void C64xCore::switch_to(ExecContext* next) {
         ExecContext& prev = *current_;
         if (now > prev.span_start_) {
             prev.stats_.running_time += now - prev.span_start_;
-            if (span_listener_)
-                span_listener_(prev, prev.span_start_, now);
+            notify_span(prev, prev.span_start_, now);
         }
         // The owner is waiting for the end of its consume; wake it so it books the cycles
         // done so far and queues for the CPU again.
@@ -83,10 +82,20 @@ void C64xCore::switch_to(ExecContext* next) {
 void C64xCore::close_span(ExecContext& ctx, const sc_core::sc_time& now) {
     if (now > ctx.span_start_) {
         ctx.stats_.running_time += now - ctx.span_start_;
-        if (span_listener_)
-            span_listener_(ctx, ctx.span_start_, now);
+        notify_span(ctx, ctx.span_start_, now);
     }
     ctx.span_start_ = now;
+}
+
+void C64xCore::notify_span(const ExecContext& ctx, const sc_core::sc_time& begin,
+                           const sc_core::sc_time& end) {
+    for (const SpanListener& listener : span_listeners_)
+        listener(ctx, begin, end);
+}
+
+void C64xCore::close_open_span() {
+    if (current_ != nullptr)
+        close_span(*current_, sc_core::sc_time_stamp());
 }
 
 void C64xCore::set_activity(ExecContext& ctx, const std::string& activity) {
@@ -160,7 +169,7 @@ double C64xCore::load() const {
 void C64xCore::raise_interrupt(unsigned cpu_int) {
     if (cpu_int >= 16 || cpu_int == 0 || cpu_int == 2 || cpu_int == 3)
         return;  // reserved
-    ifr_ |= 1u << cpu_int;
+    set_ifr(ifr_ | 1u << cpu_int);
     try_take_interrupt();
 }
 
@@ -174,7 +183,7 @@ void C64xCore::bind_interrupt(unsigned cpu_int, ExecContext& handler) {
 
 void C64xCore::try_take_interrupt() {
     if ((ifr_ & kNmiBit) && (ier_ & kNmiBit) && !in_nmi_ && handlers_[1] != nullptr) {
-        ifr_ &= ~kNmiBit;
+        set_ifr(ifr_ & ~kNmiBit);
         in_nmi_ = true;
         ++interrupts_taken_;
         make_ready(*handlers_[1]);
@@ -188,7 +197,7 @@ void C64xCore::try_take_interrupt() {
     for (unsigned n = 4; n <= 15; ++n) {  // INT4 has the highest priority
         if (!(pending & (1u << n)) || handlers_[n] == nullptr)
             continue;
-        ifr_ &= ~(1u << n);
+        set_ifr(ifr_ & ~(1u << n));
         in_isr_ = true;
         gie_ = false;
         ++interrupts_taken_;
@@ -212,18 +221,26 @@ void C64xCore::end_interrupt(ExecContext& handler) {
     try_take_interrupt();
 }
 
+void C64xCore::set_ifr(uint32_t value) {
+    if (value == ifr_)
+        return;
+    ifr_ = value;
+    for (const IfrObserver& observer : ifr_observers_)
+        observer(ifr_);
+}
+
 void C64xCore::set_ier(uint32_t value) {
     ier_ = value | 1u;
     try_take_interrupt();
 }
 
 void C64xCore::write_isr(uint32_t mask) {
-    ifr_ |= mask & kMaskableBits;
+    set_ifr(ifr_ | (mask & kMaskableBits));
     try_take_interrupt();
 }
 
 void C64xCore::write_icr(uint32_t mask) {
-    ifr_ &= ~(mask & kMaskableBits);
+    set_ifr(ifr_ & ~(mask & kMaskableBits));
 }
 
 void C64xCore::set_gie(bool enable) {

@@ -115,7 +115,18 @@ public:
     // writers); ctx.activity() is the span's label during the call.
     using SpanListener =
         std::function<void(const ExecContext&, const sc_core::sc_time&, const sc_core::sc_time&)>;
-    void set_span_listener(SpanListener listener) { span_listener_ = std::move(listener); }
+    // Several listeners may listen (timeline, waves, tests), called in the order added.
+    void add_span_listener(SpanListener listener) {
+        span_listeners_.push_back(std::move(listener));
+    }
+    // Replaces every listener with this one.
+    void set_span_listener(SpanListener listener) {
+        span_listeners_.clear();
+        add_span_listener(std::move(listener));
+    }
+    // Closes the CPU owner's open span at now, so listeners see the work up to the end of a
+    // run (a span is otherwise reported only when its owner loses the CPU or relabels).
+    void close_open_span();
 
     // --- CPU interrupts -----------------------------------------------------------------
     // CpuInterruptInput: the selector latches IFR bit cpu_int (4..15).
@@ -137,6 +148,10 @@ public:
     void set_gie(bool enable);
     bool in_interrupt() const { return in_isr_; }
     uint64_t interrupts_taken() const { return interrupts_taken_; }
+    // Called with the new IFR value on every change (a latched edge, a taken interrupt, an
+    // ISR/ICR write), at the time of the change; for the interrupt-flag waveform.
+    using IfrObserver = std::function<void(uint32_t ifr)>;
+    void add_ifr_observer(IfrObserver observer) { ifr_observers_.push_back(std::move(observer)); }
 
     // --- Memory --------------------------------------------------------------------------
     // b_transport on `out` from ctx's thread; the annotated delay is charged to ctx as stall
@@ -164,13 +179,17 @@ private:
     void try_take_interrupt();
     void invalidate_dmi(sc_dt::uint64 start, sc_dt::uint64 end);
     void account(ExecContext& ctx, uint64_t cycles, CycleKind kind);
+    void set_ifr(uint32_t value);
+    void notify_span(const ExecContext& ctx, const sc_core::sc_time& begin,
+                     const sc_core::sc_time& end);
 
     const ClockDomain& cpu_clock_;
     std::vector<std::unique_ptr<ExecContext>> contexts_;
     ExecContext* current_ = nullptr;
     uint64_t seq_ = 0;
     DispatchCost dispatch_cost_;
-    SpanListener span_listener_;
+    std::vector<SpanListener> span_listeners_;
+    std::vector<IfrObserver> ifr_observers_;
     uint64_t busy_cycles_ = 0;
     uint64_t idle_entries_ = 0;
 

@@ -41,6 +41,8 @@ void InterruptSelector::map(unsigned event_id, unsigned cpu_int) {
 
 void InterruptSelector::on_event(unsigned event_id) {
     ++stats_.events_in;
+    for (const EventObserver& observer : event_observers_)
+        observer(event_id);
     if (event_id >= irq_event::kCount) {
         ++stats_.events_invalid;
         return;

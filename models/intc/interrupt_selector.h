@@ -5,6 +5,8 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <vector>
 
 #include "models/core/event_line.h"
 #include "models/core/peripheral.h"
@@ -90,12 +92,20 @@ public:
 
     const InterruptSelectorStats& selector_stats() const { return stats_; }
 
+    // Observers of every system event edge received (timeline and waves writers), called in
+    // the order added with the event id, at the edge's time, before it is routed.
+    using EventObserver = std::function<void(unsigned event_id)>;
+    void add_event_observer(EventObserver observer) {
+        event_observers_.push_back(std::move(observer));
+    }
+
 private:
     Register muxh_;
     Register muxl_;
     Register extpol_;
     CpuInterruptInput* cpu_ = nullptr;
     InterruptSelectorStats stats_;
+    std::vector<EventObserver> event_observers_;
 };
 
 }  // namespace dm642

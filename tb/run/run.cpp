@@ -18,6 +18,7 @@
 #include "tb/firmware/ranging_firmware.h"
 #include "tb/run/checks.h"
 #include "tb/run/report.h"
+#include "tb/run/trace_recorder.h"
 #include "tb/scenario/scenario.h"
 
 namespace dm642 {
@@ -128,6 +129,9 @@ int run_scenario(const RunOptions& options) {
                                  }
                              });
 
+    // timeline.json and waves.vcd: listens to the board and the firmware from t = 0.
+    TraceRecorder trace(board, firmware);
+
     const double sim_ms =
         kFramePeriodMs * static_cast<double>(frames) + max_phase_ms + kTailMarginMs;
     sc_core::sc_start(sc_core::sc_time(sim_ms, sc_core::SC_MS));
@@ -203,6 +207,8 @@ int run_scenario(const RunOptions& options) {
     const std::filesystem::path dir(out_dir);
     write_text_atomic((dir / "frames.csv").string(), make_frames_csv(obs));
     write_text_atomic((dir / "report.md").string(), make_report_md(report));
+    trace.finish(obs.frames);
+    trace.write(out_dir);
     // report.json last: its presence means the run finished and the other files are complete.
     write_json_atomic((dir / "report.json").string(), report);
     std::cerr << fmt::format("dm642tb: {}: {} (report in {})\n", scenario.name,

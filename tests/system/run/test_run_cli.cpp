@@ -5,7 +5,9 @@
 
 #include <sys/wait.h>
 #include "tests/support/cli_runner.h"
+#include "tests/support/trace_checks.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -110,6 +112,8 @@ TEST(RunCli, TwoRunsGiveTheSameReportOutsideHostAndTheSameCsv) {
     EXPECT_EQ(ja.dump(), jb.dump());
     EXPECT_EQ(slurp((a / "frames.csv").string()), slurp((b / "frames.csv").string()));
     EXPECT_EQ(slurp((a / "report.md").string()), slurp((b / "report.md").string()));
+    EXPECT_EQ(slurp((a / "timeline.json").string()), slurp((b / "timeline.json").string()));
+    EXPECT_EQ(slurp((a / "waves.vcd").string()), slurp((b / "waves.vcd").string()));
 }
 
 TEST(RunCli, UnknownSetNameExits2WithASuggestion) {
@@ -128,6 +132,89 @@ TEST(RunCli, MissingScenarioExits2NamingTheFile) {
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_NE(r.err.find("no_such_scenario.yaml"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(out / "report.json"));
+}
+
+// timeline.json and waves.vcd of a short run: what a viewer needs (every event with ph/ts/
+// pid/tid, spans that nest per track, counters within the FIFO capacities of the run's
+// vp.fifo_bytes, a VCD header and monotonic times), and agreement with report.json.
+TEST(RunCli, TimelineAndWavesDescribeTheRun) {
+    const fs::path out = fresh_dir("trace2");
+    const RunResult r = run_dm642tb(
+        {"run", kDefaultScenario, "--set", "run.frames=2", "--out", out.string()}, "trace2");
+    ASSERT_TRUE(fs::exists(out / "report.json")) << r.err;
+    ASSERT_TRUE(fs::exists(out / "timeline.json"));
+    ASSERT_TRUE(fs::exists(out / "waves.vcd"));
+    const nlohmann::json report = nlohmann::json::parse(slurp((out / "report.json").string()));
+    const double fifo_bytes = report["config"]["vp.fifo_bytes"].get<double>();
+    std::map<std::string, double> capacity;
+    for (const char* port : {"VP0", "VP1"}) {
+        capacity[std::string(port) + " Y"] = fifo_bytes / 2;
+        capacity[std::string(port) + " Cb"] = fifo_bytes / 4;
+        capacity[std::string(port) + " Cr"] = fifo_bytes / 4;
+    }
+    const nlohmann::json timeline = nlohmann::json::parse(slurp((out / "timeline.json").string()));
+    for (const std::string& e : dm642::testing::check_timeline(timeline, capacity))
+        ADD_FAILURE() << e;
+
+    std::map<std::string, int64_t> tid_of;
+    for (const auto& e : timeline["traceEvents"]) {
+        if (e["ph"] == "M" && e["name"] == "thread_name")
+            tid_of[e["args"]["name"].get<std::string>()] = e["tid"].get<int64_t>();
+    }
+    ASSERT_EQ(tid_of.count("CPU TSK ranging"), 1u);
+    const int64_t task = tid_of["CPU TSK ranging"];
+    std::set<std::string> task_spans;
+    std::vector<double> frame_ts;
+    std::map<int64_t, size_t> trs;
+    std::map<std::string, size_t> counters;
+    double max_level = 0;
+    for (const auto& e : timeline["traceEvents"]) {
+        if (e["ph"] == "X" && e["tid"] == task)
+            task_spans.insert(e["name"].get<std::string>());
+        if (e["ph"] == "X" && e["cat"] == "frame")
+            frame_ts.push_back(e["ts"].get<double>());
+        if (e["ph"] == "X" && e["cat"] == "edma")
+            ++trs[e["tid"].get<int64_t>()];
+        if (e["ph"] == "C") {
+            ++counters[e["name"].get<std::string>()];
+            max_level = std::max(max_level, e["args"]["bytes"].get<double>());
+        }
+    }
+    // Every kernel the firmware charged shows as a span of the ranging task.
+    for (const auto& k : report["frames"][0]["kernels"])
+        EXPECT_EQ(task_spans.count(k["name"].get<std::string>()), 1u) << k["name"];
+    // One frame span per published frame, where report.json says it started.
+    ASSERT_EQ(frame_ts.size(), report["frames"].size());
+    for (size_t i = 0; i < frame_ts.size(); ++i)
+        EXPECT_NEAR(frame_ts[i], report["frames"][i]["start_ms"].get<double>() * 1e3, 1e-3);
+    // The six capture channels each moved data and each FIFO has its counter.
+    for (const char* fifo : {"VP0 Y", "VP0 Cb", "VP0 Cr", "VP1 Y", "VP1 Cb", "VP1 Cr"}) {
+        EXPECT_GT(counters[std::string(fifo) + " fill"], 0u) << fifo;
+        bool track = false;
+        for (const auto& [name, tid] : tid_of) {
+            if (name.find(std::string("(") + fifo + ")") != std::string::npos)
+                track = trs[tid] > 0;
+        }
+        EXPECT_TRUE(track) << fifo;
+    }
+    // The counters sample each FIFO's peak before every TR drains it.
+    EXPECT_EQ(max_level, report["summary"]["max_fifo_fill_bytes"].get<double>());
+
+    const dm642::testing::VcdSummary vcd =
+        dm642::testing::check_vcd(slurp((out / "waves.vcd").string()));
+    for (const std::string& e : vcd.errors)
+        ADD_FAILURE() << e;
+    std::map<std::string, std::string> id;
+    for (const auto& [i, name] : vcd.names)
+        id[name] = i;
+    for (const char* name :
+         {"dm642.irq.EDMA_INT", "dm642.irq.TINT0", "dm642.cpu.ifr", "dm642.cpu.ranging",
+          "dm642.cpu.edma_isr", "dm642.vp0.Y_fill", "dm642.vp1.Cr_fill"}) {
+        ASSERT_EQ(id.count(name), 1u) << name;
+        EXPECT_GT(vcd.changes.count(id[name]) ? vcd.changes.at(id[name]) : 0u, 0u) << name;
+    }
+    EXPECT_EQ(static_cast<double>(vcd.last_time),
+              std::round(timeline["otherData"]["end_us"].get<double>() * 1e6));
 }
 
 }  // namespace

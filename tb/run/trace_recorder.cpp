@@ -1,0 +1,165 @@
+#include "tb/run/trace_recorder.h"
+
+#include <systemc>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "kernels/io.h"
+#include "models/board/address_map.h"
+#include "models/board/board.h"
+#include "models/core/clock.h"
+#include "tb/firmware/ranging_firmware.h"
+
+namespace dm642 {
+
+namespace {
+
+uint64_t now_ps() {
+    return to_ps(sc_core::sc_time_stamp());
+}
+
+const char* kind_name(ContextKind kind) {
+    switch (kind) {
+        case ContextKind::kHwi:
+            return "HWI";
+        case ContextKind::kSwi:
+            return "SWI";
+        case ContextKind::kTask:
+            return "TSK";
+    }
+    return "?";
+}
+
+}  // namespace
+
+TraceRecorder::TraceRecorder(Board& board, const RangingFirmware& firmware)
+    : board_(board), firmware_(firmware) {
+    channel_fifo_.fill(-1);
+    port_fifo_.assign(Board::kVideoPorts, {-1, -1, -1});
+    for (const CaptureFifoPlan& f : firmware.plan().fifos) {
+        if (f.port >= Board::kVideoPorts || f.component >= 3 || f.channel >= 64)
+            continue;
+        const auto index = static_cast<int>(data_.fifos.size());
+        const uint32_t capacity =
+            board.vport(f.port).fifo_capacity(static_cast<VpFifo>(f.component));
+        data_.fifos.push_back({f.port, f.component, f.channel, capacity});
+        channel_fifo_[f.channel] = index;
+        port_fifo_[f.port][f.component] = index;
+    }
+    pending_.resize(data_.fifos.size());
+
+    // The board's interrupt wiring: these lines are declared in waves.vcd even when silent.
+    data_.irq_lines.push_back(kEdmaIrqEvent);
+    for (const unsigned e : kTimerIrqEvent)
+        data_.irq_lines.push_back(e);
+    for (const unsigned e : kVpIrqEvent)
+        data_.irq_lines.push_back(e);
+
+    board.cpu().add_span_listener(
+        [this](const ExecContext& ctx, const sc_core::sc_time& begin, const sc_core::sc_time& end) {
+            on_span(ctx, begin, end);
+        });
+    board.cpu().add_ifr_observer([this](uint32_t ifr) { data_.ifr.push_back({now_ps(), ifr}); });
+    board.intc().add_event_observer([this](unsigned id) {
+        if (id < irq_event::kCount)
+            data_.irqs.push_back({id, now_ps()});
+    });
+    board.edma().add_tr_observer([this](const EdmaTrRecord& r) { on_tr(r); });
+    for (unsigned p = 0; p < Board::kVideoPorts; ++p) {
+        board.vport(p).add_fill_observer(
+            [this, p](VpFifo fifo, const sc_core::sc_time& t, uint32_t level) {
+                on_fill(p, static_cast<unsigned>(fifo), t, level);
+            });
+    }
+}
+
+uint32_t TraceRecorder::label_index(const std::string& label) {
+    const auto it = label_index_.find(label);
+    if (it != label_index_.end())
+        return it->second;
+    const auto index = static_cast<uint32_t>(data_.labels.size());
+    data_.labels.push_back(label);
+    label_index_.emplace(label, index);
+    return index;
+}
+
+void TraceRecorder::on_span(const ExecContext& ctx, const sc_core::sc_time& begin,
+                            const sc_core::sc_time& end) {
+    auto it = context_index_.find(&ctx);
+    if (it == context_index_.end()) {
+        // Contexts are all created before sc_start; numbering them in the core's creation
+        // order (not in order of first span) keeps track ids independent of timing.
+        const auto& all = board_.cpu().contexts();
+        data_.contexts.clear();
+        context_index_.clear();
+        for (size_t i = 0; i < all.size(); ++i) {
+            data_.contexts.push_back(
+                {all[i]->name(), kind_name(all[i]->kind()), all[i]->priority()});
+            context_index_.emplace(all[i].get(), static_cast<uint32_t>(i));
+        }
+        it = context_index_.find(&ctx);
+        if (it == context_index_.end())
+            return;
+    }
+    data_.spans.push_back({it->second, label_index(ctx.activity()), to_ps(begin), to_ps(end)});
+}
+
+void TraceRecorder::on_fill(unsigned port, unsigned component, const sc_core::sc_time& t,
+                            uint32_t level) {
+    if (port >= port_fifo_.size() || component >= 3 || port_fifo_[port][component] < 0)
+        return;
+    const auto fifo = static_cast<size_t>(port_fifo_[port][component]);
+    pending_[fifo].samples.push_back({static_cast<uint32_t>(fifo), to_ps(t), level});
+}
+
+void TraceRecorder::flush_fill(size_t fifo, bool coalesce) {
+    std::vector<TraceData::FillSample>& s = pending_[fifo].samples;
+    if (s.empty())
+        return;
+    if (!coalesce || s.size() <= 2) {
+        data_.fills.insert(data_.fills.end(), s.begin(), s.end());
+    } else {
+        // The TR's bursts each give a level before and after: keep the highest (the first
+        // one at or above every other) and the level the TR left behind.
+        const auto peak = std::max_element(
+            s.begin(), s.end(), [](const auto& a, const auto& b) { return a.level < b.level; });
+        data_.fills.push_back(*peak);
+        if (peak != s.end() - 1)
+            data_.fills.push_back(s.back());
+    }
+    s.clear();
+}
+
+void TraceRecorder::on_tr(const EdmaTrRecord& r) {
+    data_.transfers.push_back({r.channel, r.queue, to_ps(r.event_time), to_ps(r.start_time),
+                               to_ps(r.end_time), r.bytes, r.final, r.error});
+    if (r.channel < channel_fifo_.size() && channel_fifo_[r.channel] >= 0)
+        flush_fill(static_cast<size_t>(channel_fifo_[r.channel]), true);
+}
+
+void TraceRecorder::finish(const std::vector<FrameResult>& frames) {
+    if (finished_)
+        return;
+    finished_ = true;
+    board_.cpu().close_open_span();
+    for (size_t f = 0; f < pending_.size(); ++f)
+        flush_fill(f, false);
+    data_.end_ps = now_ps();
+    for (const FrameResult& f : frames) {
+        data_.frames.push_back(
+            {f.index, to_ps(f.start_time), to_ps(f.end_time), f.ranging_ms, f.features});
+    }
+    for (const OwnershipInterval& o : firmware_.ownership())
+        data_.ownership.push_back({o.camera, o.buffer, to_ps(o.begin), to_ps(o.end)});
+    for (const BufferRace& r : firmware_.buffer_races())
+        data_.races.push_back({r.camera, r.buffer, r.channel, to_ps(r.time)});
+}
+
+void TraceRecorder::write(const std::string& dir) const {
+    const std::filesystem::path d(dir);
+    write_text_atomic((d / "timeline.json").string(), make_timeline_json(data_));
+    write_text_atomic((d / "waves.vcd").string(), make_waves_vcd(data_));
+}
+
+}  // namespace dm642
