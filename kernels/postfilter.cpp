@@ -16,8 +16,14 @@ inline bool has_value(float d) {
 }
 
 // The right-view column a left disparity points at; one definition for the filter and the
-// lookup mask so the right search runs exactly where the filter reads.
+// lookup mask so the right search runs exactly where the filter reads. Callers pass d >= 0;
+// below 2^23 the fraction d - trunc(d) is exact in float, so rounding half away from zero by
+// hand equals std::lround without its libm call (a third of left_right_filter's instructions).
 inline int right_column(int x, float d) {
+    if (d < 8388608.0f) {
+        const int t = static_cast<int>(d);
+        return x - (t + (d - static_cast<float>(t) >= 0.5f ? 1 : 0));
+    }
     return x - static_cast<int>(std::lround(d));
 }
 
