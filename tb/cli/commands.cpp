@@ -9,6 +9,7 @@ Command add_evaluate_command(CLI::App& app);
 Command add_costmodel_command(CLI::App& app);
 Command add_render_simple_command(CLI::App& app);
 Command add_run_command(CLI::App& app);
+Command add_compare_command(CLI::App& app);
 Command add_sweep_command(CLI::App& app);
 Command add_sweep_merge_command(CLI::App& app);
 
@@ -21,6 +22,7 @@ std::vector<Command> add_all_commands(CLI::App& app) {
     commands.push_back(add_costmodel_command(app));
     commands.push_back(add_render_simple_command(app));
     commands.push_back(add_run_command(app));
+    commands.push_back(add_compare_command(app));
     commands.push_back(add_sweep_command(app));
     commands.push_back(add_sweep_merge_command(app));
     return commands;

@@ -31,3 +31,7 @@ add_test(NAME system_sweep.cluster_scripts
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_scripts.sh $<TARGET_FILE:dm642tb>
                  ${CMAKE_CURRENT_BINARY_DIR}/system_sweep_scripts_out)
 set_tests_properties(system_sweep.cluster_scripts PROPERTIES TIMEOUT 600)
+# compare/: `dm642tb compare` on a real regression (default trace, 4 frames, 500 vs 600 MHz),
+# bad inputs (exit 2); and every shipped trace run in full against traces/<name>/baseline.json.
+dm642_add_system_test(system_compare SOURCES compare/test_compare_cli.cpp)
+dm642_add_system_test(system_baselines SOURCES compare/test_baselines.cpp TIMEOUT 300)
