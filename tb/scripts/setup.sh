@@ -8,6 +8,8 @@ packages=(
     libsystemc-dev libopencv-dev libgtest-dev libgmock-dev libbenchmark-dev
     libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
     gnuplot-nox clang-14 libclang-rt-14-dev clang-format
+    # compare: jq strips the host section in update-baselines.sh; libxml2 reads JUnit back in tests
+    jq libxml2-dev
 )
 
 missing=()
