@@ -19,3 +19,7 @@ add_executable(guard_pipeline guard_pipeline.cpp)
 target_link_libraries(guard_pipeline PRIVATE dm642_kernels)
 target_compile_definitions(guard_pipeline PRIVATE DM642_TEST_DATA="${DM642_TEST_DATA}")
 dm642_target(guard_pipeline)
+add_test(NAME speed.callgrind_pipeline
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/callgrind_guard.sh $<TARGET_FILE:guard_pipeline>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/guard_reference.txt tsukuba)
+set_tests_properties(speed.callgrind_pipeline PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
