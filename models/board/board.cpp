@@ -72,7 +72,6 @@ Board::Board(sc_core::sc_module_name name, const Config& config, const Options& 
         camera_[i] = std::make_unique<Tvp5150Camera>(
             i == 0 ? "camera_left" : "camera_right", timing,
             [this, i](uint64_t k) { return frame_source_[i] ? frame_source_[i](k) : cv::Mat(); });
-        camera_[i]->bind(*vport_[i]);
     }
     cpu_ = std::make_unique<C64xCore>("cpu", cpu_clock_);
     if (options.with_os)
@@ -83,6 +82,16 @@ Board::Board(sc_core::sc_module_name name, const Config& config, const Options& 
         traffic_ = std::make_unique<EmifTrafficMaster>("traffic", *emif_, options.traffic,
                                                        options.traffic_priority);
     }
+
+    // The injector binds each camera to its port through itself; without cameras' faults it
+    // only forwards and watches.
+    std::vector<unsigned> capture_channels;
+    for (unsigned p = 0; p < kCameras; ++p)
+        capture_channels.insert(capture_channels.end(), kVpEdmaEvent[p], kVpEdmaEvent[p] + 3);
+    faults_ = std::make_unique<FaultInjector>(
+        "faults", options.faults, std::array<Tvp5150Camera*, 2>{camera_[0].get(), camera_[1].get()},
+        std::array<VideoPort*, 3>{vport_[0].get(), vport_[1].get(), vport_[2].get()}, *edma_,
+        *emif_, capture_channels);
 
     // Masters: the core reaches everything through its L2 controller (SRAM and cache inside,
     // the rest forwarded on `ext`); the EDMA's TC and the debug port enter the Bus directly.
@@ -137,7 +146,7 @@ void Board::map_bound(RegionId id, uint64_t size) {
 void Board::wire_events() {
     for (unsigned p = 0; p < kVideoPorts; ++p) {
         for (unsigned k = 0; k < 3; ++k)
-            vport_[p]->edma_event[k].bind(*edma_, kVpEdmaEvent[p][k]);
+            vport_[p]->edma_event[k].bind(faults_->event_gate(p), kVpEdmaEvent[p][k]);
         vport_[p]->irq.bind(*intc_, kVpIrqEvent[p]);
     }
     for (unsigned t = 0; t < kTimers; ++t) {

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "models/board/address_map.h"
+#include "models/board/fault_injector.h"
 #include "models/c64x/core.h"
 #include "models/cache/l2_controller.h"
 #include "models/core/bus.h"
@@ -78,6 +79,9 @@ public:
         // is built when empty. Priority 0 = urgent .. 3 = low.
         std::vector<TrafficRequest> traffic;
         uint8_t traffic_priority = 3;
+        // Faults injected on the board (fault_injector.h); the video-input monitor runs
+        // with or without them.
+        std::vector<BoardFault> faults;
     };
 
     // A bus master port for tests and loaders: transactions enter the Bus like the EDMA's.
@@ -115,6 +119,8 @@ public:
     bool has_os() const { return os_ != nullptr; }
     // nullptr when Options::traffic was empty.
     EmifTrafficMaster* traffic() { return traffic_.get(); }
+    // Sits on every camera's BT.656 wire and every port's EDMA event lines.
+    FaultInjector& faults() { return *faults_; }
 
     // --- Address map
     struct MappedRegion {
@@ -166,6 +172,7 @@ private:
     std::unique_ptr<C64xCore> cpu_;
     std::unique_ptr<Os> os_;
     std::unique_ptr<EmifTrafficMaster> traffic_;
+    std::unique_ptr<FaultInjector> faults_;
     std::vector<MappedRegion> mapped_;
     unsigned next_target_ = 0;
 };
