@@ -105,6 +105,12 @@ double summary_number(const PointRecord& r, const char* key) {
     return number_at(r.summary, key).value_or(0);
 }
 
+// A run that ranged no frame (everything dropped or overrun) passes the budget check
+// vacuously; for "where the budget breaks" it has not met it.
+bool meets_budget(const PointRecord& r) {
+    return r.summary.value("budget_pass", false) && summary_number(r, "frames") > 0;
+}
+
 std::string point_label(const SweepSpec& spec, const PointRecord& r) {
     std::string text;
     for (size_t a = 0; a < spec.axes.size(); ++a)
@@ -176,6 +182,14 @@ std::optional<double> fifo_margin_bytes(const PointRecord& r) {
     return *capacity - *peak;
 }
 
+bool is_finished_report(const json& report, const json& config) {
+    if (!report.is_object() || report.value("config", json()) != config ||
+        !report.value("summary", json()).is_object())
+        return false;
+    const json verdict = report.value("verdict", json());
+    return !(verdict.is_object() && verdict.value("interrupted", false));
+}
+
 PointRecord load_point(const fs::path& dir, const SweepPoint& point, const json* expected) {
     PointRecord r;
     r.point = point;
@@ -194,8 +208,7 @@ PointRecord load_point(const fs::path& dir, const SweepPoint& point, const json*
     r.exit_code = exit_code.get<int>();
     r.error = pj->value("error", json("")).is_string() ? pj->value("error", std::string()) : "";
     const auto report = read_json_file(dir / "report.json");
-    if (report && report->is_object() && report->value("config", json()) == r.config &&
-        report->value("summary", json()).is_object()) {
+    if (report && is_finished_report(*report, r.config)) {
         r.state = PointRecord::State::kCompleted;
         r.summary = (*report)["summary"];
         r.host = report->value("host", json::object());
@@ -357,7 +370,7 @@ std::string make_summary_md(const SweepSpec& spec, const std::vector<PointRecord
         ".\n\nResults: {} completed ({} passed every check, {} failed a check), {} ended "
         "without a report, {} not run. Frame time = the worst ranging of a run "
         "(summary.frame_time_ms.max); FIFO margin = Y FIFO capacity (vp.fifo_bytes / 2) - "
-        "max_fifo_fill_bytes.\n\n",
+        "max_fifo_fill_bytes; a run that ranged no frame has not met the budget.\n\n",
         done, pass, done - pass, failed, not_run);
 
     // --- Findings
@@ -384,7 +397,7 @@ std::string make_summary_md(const SweepSpec& spec, const std::vector<PointRecord
             if (!tightest || *m < *fifo_margin_bytes(*tightest))
                 tightest = &r;
         }
-        const bool met = r.summary.value("budget_pass", false);
+        const bool met = meets_budget(r);
         budget_met += met;
         if (!met && !first_budget_fail)
             first_budget_fail = &r;
@@ -467,7 +480,7 @@ std::string make_summary_md(const SweepSpec& spec, const std::vector<PointRecord
                 if (!completed(r) || !in_group(spec, r, a, v))
                     continue;
                 ++n;
-                met += r.summary.value("budget_pass", false);
+                met += meets_budget(r);
                 ov += summary_number(r, "fifo_overruns") > 0;
                 dr += summary_number(r, "frames_dropped") > 0;
                 ra += summary_number(r, "buffer_races") > 0;
@@ -505,7 +518,7 @@ std::string make_summary_md(const SweepSpec& spec, const std::vector<PointRecord
         md += fmt::format(
             " {} | {} | {} / {} | {} | {} / {} | {:.0f} | {:.0f} | {:.0f} | {} |\n", r.exit_code,
             summary_number(r, "frames"), fixed(number_at(r.summary, "frame_time_ms.mean"), 3),
-            fixed(frame_time_ms(r), 3), r.summary.value("budget_pass", false) ? "met" : "MISSED",
+            fixed(frame_time_ms(r), 3), meets_budget(r) ? "met" : "MISSED",
             fixed(fifo_peak_bytes(r), 0), fixed(fifo_margin_bytes(r), 0),
             summary_number(r, "fifo_overruns"), summary_number(r, "frames_dropped"),
             summary_number(r, "buffer_races"), fixed(number_at(r.summary, "cpu_load"), 3));

@@ -34,6 +34,11 @@ struct PointRecord {
 PointRecord load_point(const std::filesystem::path& point_dir, const SweepPoint& point,
                        const nlohmann::json* expected_config);
 
+// A report.json that is this configuration's finished result: its config equals `config`,
+// it has a summary, and the run was not interrupted (verdict.interrupted: an interrupted run
+// writes complete files of what it simulated, which is not the point's result).
+bool is_finished_report(const nlohmann::json& report, const nlohmann::json& config);
+
 // point.json: written by the sweep once the point's process has ended.
 nlohmann::json point_json(const PointRecord& record);
 

@@ -33,7 +33,7 @@ namespace {
 
 volatile std::sig_atomic_t g_signals = 0;
 
-extern "C" void on_stop_signal(int) {
+void on_sweep_stop_signal(int) {
     if (g_signals < 100)
         g_signals = g_signals + 1;
 }
@@ -45,7 +45,7 @@ public:
     StopSignals() {
         g_signals = 0;
         struct sigaction sa {};
-        sa.sa_handler = on_stop_signal;
+        sa.sa_handler = on_sweep_stop_signal;
         sigemptyset(&sa.sa_mask);
         sa.sa_flags = 0;
         sigaction(SIGINT, &sa, &old_int_);
@@ -198,8 +198,7 @@ int run_sweep(const SweepOptions& o) {
         PointRecord& r = records[i];
         const fs::path dir = points_dir / r.point.id;
         const auto report = read_json(dir / "report.json");
-        if (report && report->is_object() && report->value("config", json()) == r.config &&
-            report->value("summary", json()).is_object()) {
+        if (report && is_finished_report(*report, r.config)) {
             ++skipped;
             const PointRecord old = load_point(dir, r.point, &r.config);
             if (old.state != PointRecord::State::kCompleted) {
@@ -289,9 +288,11 @@ int run_sweep(const SweepOptions& o) {
                     .count();
             running.erase(it);
             const fs::path dir = points_dir / r.point.id;
-            if (WIFSIGNALED(status) && killed) {
+            // Every point running at the second signal was stopped; whatever it wrote then
+            // (`run` reports an interrupted run) is not its result, so it runs again on resume.
+            if (killed) {
                 std::error_code ec;
-                fs::remove_all(dir, ec);  // stopped by us: not a result, rerun on resume
+                fs::remove_all(dir, ec);
                 ++stopped;
                 continue;
             }

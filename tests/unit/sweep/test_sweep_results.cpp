@@ -155,6 +155,13 @@ TEST(SweepResults, APointCountsOnlyWithMatchingPointAndReportFiles) {
     EXPECT_EQ(done.state, PointRecord::State::kCompleted);
     EXPECT_EQ(done.exit_code, 1);
     EXPECT_DOUBLE_EQ(*frame_time_ms(done), 45.0);
+    // An interrupted run writes complete files of what it simulated: not the point's result.
+    report["verdict"]["interrupted"] = true;
+    write_json_atomic((dir / "report.json").string(), report);
+    EXPECT_EQ(load_point(dir, p, &r.config).state, PointRecord::State::kNotRun);
+    EXPECT_FALSE(is_finished_report(report, r.config));
+    report["verdict"]["interrupted"] = false;
+    write_json_atomic((dir / "report.json").string(), report);
     // Another configuration expected under the same id: not this point's result.
     json other = r.config;
     other["cpu.clock_mhz"] = 720.0;
