@@ -1,6 +1,7 @@
 #include "kernels/matching.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -10,6 +11,9 @@
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
+#endif
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
 #endif
 
 #include "kernels/errors.h"
@@ -596,6 +600,230 @@ inline float parabola_offset_15bit(int c_minus, int c0, int c_plus) {
     return static_cast<float>(c_minus - c_plus) / static_cast<float>(2 * denom);
 }
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#define DM642_MATCH_AVX2 1
+// The selection of 16 pixels at once with AVX2, on CPUs that have it (chosen at run time by
+// use_avx2; the build itself targets plain SSE2). It reads the same disparity-major table as
+// the 8-lane path (16 adjacent columns are one 256-bit load) and takes exactly its decisions,
+// lane by lane: range, minimum, first index holding it, uniqueness count, neighbours, the
+// single-precision parabola (test: both paths give identical maps).
+struct View16 {
+    const int16_t* base;  // table entry of lane 0 at disparity index 0
+    ptrdiff_t step;       // from one disparity index to the next
+    int x0;               // first column of the 16
+    bool right_view;
+    const uint8_t* active;  // column x searches when active[x] != 0
+    float* out;             // output row
+};
+
+struct Geometry16 {
+    int w, r, xs0, xs1, nd, min_d, max_d, uniqueness_pct;
+    bool subpixel;
+};
+
+#define DM642_AVX2 __attribute__((target("avx2")))
+DM642_AVX2 inline __m256i set16(int value) {
+    return _mm256_set1_epi16(static_cast<int16_t>(value));
+}
+DM642_AVX2 inline __m256i load16(const int16_t* q) {
+    return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(q));
+}
+DM642_AVX2 inline __m256i blend16(__m256i mask, __m256i a, __m256i b) {  // mask ? a : b
+    return _mm256_or_si256(_mm256_and_si256(mask, a), _mm256_andnot_si256(mask, b));
+}
+// Lanes 0..7 / 8..15 of 16 int16 as 8 int32 (sign-extended).
+DM642_AVX2 inline __m256i lo32(__m256i x) {
+    return _mm256_cvtepi16_epi32(_mm256_castsi256_si128(x));
+}
+DM642_AVX2 inline __m256i hi32(__m256i x) {
+    return _mm256_cvtepi16_epi32(_mm256_extracti128_si256(x, 1));
+}
+// floor(p / 100) of 8 int32 lanes 0 <= p < 2^31, in order: exact, as in select8.
+DM642_AVX2 inline __m256i div100(__m256i prod) {
+    const __m256d hundred = _mm256_set1_pd(100.0);
+    const __m128i a = _mm256_cvttpd_epi32(
+        _mm256_div_pd(_mm256_cvtepi32_pd(_mm256_castsi256_si128(prod)), hundred));
+    const __m128i b = _mm256_cvttpd_epi32(
+        _mm256_div_pd(_mm256_cvtepi32_pd(_mm256_extracti128_si256(prod, 1)), hundred));
+    return _mm256_inserti128_si256(_mm256_castsi128_si256(a), b, 1);
+}
+
+DM642_AVX2 void select_view16(const View16& v, const Geometry16& g, MatchStats& st) {
+    const __m256i zero = _mm256_setzero_si256();
+    const __m256i ones = _mm256_cmpeq_epi16(zero, zero);
+    const __m256i one = _mm256_set1_epi16(1);
+    const __m256i big = _mm256_set1_epi16(std::numeric_limits<int16_t>::max());
+    const __m256i xv = _mm256_add_epi16(
+        set16(v.x0), _mm256_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15));
+    const __m256i inside = _mm256_and_si256(_mm256_cmpgt_epi16(xv, set16(g.xs0 - 1)),
+                                            _mm256_cmpgt_epi16(set16(g.xs1 + 1), xv));
+    const __m256i idle = _mm256_cmpeq_epi16(
+        _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(v.active + v.x0))),
+        zero);
+    const __m256i reach = v.right_view ? _mm256_sub_epi16(set16(g.w - 1 - g.r), xv)
+                                       : _mm256_sub_epi16(xv, set16(g.r));
+    const __m256i n = _mm256_sub_epi16(_mm256_min_epi16(set16(g.max_d), reach), set16(g.min_d - 1));
+    const __m256i valid =
+        _mm256_andnot_si256(idle, _mm256_and_si256(inside, _mm256_cmpgt_epi16(n, zero)));
+    if (_mm256_movemask_epi8(valid) == 0)
+        return;
+    const __m256i last = _mm256_sub_epi16(n, one);
+    // Invalid lanes: nd - 1 in kmaxv and 0 in the khi candidates, neutral for klo and khi.
+    const __m256i kmaxv = blend16(valid, last, set16(g.nd - 1));
+    const __m256i khiv = _mm256_and_si256(valid, last);
+    __m128i lo = _mm_min_epi16(_mm256_castsi256_si128(kmaxv), _mm256_extracti128_si256(kmaxv, 1));
+    __m128i hi = _mm_max_epi16(_mm256_castsi256_si128(khiv), _mm256_extracti128_si256(khiv, 1));
+    lo = _mm_min_epi16(lo, _mm_shuffle_epi32(lo, _MM_SHUFFLE(1, 0, 3, 2)));
+    hi = _mm_max_epi16(hi, _mm_shuffle_epi32(hi, _MM_SHUFFLE(1, 0, 3, 2)));
+    lo = _mm_min_epi16(lo, _mm_shuffle_epi32(lo, _MM_SHUFFLE(2, 3, 0, 1)));
+    hi = _mm_max_epi16(hi, _mm_shuffle_epi32(hi, _MM_SHUFFLE(2, 3, 0, 1)));
+    lo = _mm_min_epi16(lo, _mm_shufflelo_epi16(_mm_shufflehi_epi16(lo, 0xB1), 0xB1));
+    hi = _mm_max_epi16(hi, _mm_shufflelo_epi16(_mm_shufflehi_epi16(hi, 0xB1), 0xB1));
+    const int klo = static_cast<int16_t>(_mm_cvtsi128_si32(lo));
+    const int khi = static_cast<int16_t>(_mm_cvtsi128_si32(hi));
+
+    // Pass 1: the minimum of each lane.
+    const ptrdiff_t step = v.step;
+    __m256i mn0 = big;
+    __m256i mn1 = big;
+    const int16_t* q = v.base;
+    int k = 0;
+    for (; k + 1 <= klo; k += 2, q += 2 * step) {
+        mn0 = _mm256_min_epi16(mn0, load16(q));
+        mn1 = _mm256_min_epi16(mn1, load16(q + step));
+    }
+    for (; k <= klo; ++k, q += step)
+        mn0 = _mm256_min_epi16(mn0, load16(q));
+    __m256i mn = _mm256_min_epi16(mn0, mn1);
+    __m256i kv = set16(k);
+    for (; k <= khi; ++k, q += step) {
+        const __m256i invalid = _mm256_cmpgt_epi16(kv, kmaxv);
+        mn = _mm256_min_epi16(mn, blend16(invalid, big, load16(q)));
+        kv = _mm256_add_epi16(kv, one);
+    }
+    // The uniqueness limit min(floor(min * (100 + u) / 100), 32767), as the 8-lane path.
+    const int u = std::max(0, g.uniqueness_pct);
+    __m256i limv = big;
+    if (g.uniqueness_pct > 0) {
+        alignas(32) int16_t lims[16];
+        if (u <= 60000) {
+            const __m256i f = set16(100 + u);
+            const __m256i plo = _mm256_mullo_epi16(mn, f);
+            const __m256i phi = _mm256_mulhi_epu16(mn, f);
+            // unpack and packs both work within 128-bit halves, so the lane order survives.
+            limv = _mm256_packs_epi32(div100(_mm256_unpacklo_epi16(plo, phi)),
+                                      div100(_mm256_unpackhi_epi16(plo, phi)));
+        } else {
+            alignas(32) int16_t mins[16];
+            _mm256_store_si256(reinterpret_cast<__m256i*>(mins), mn);
+            for (int l = 0; l < 16; ++l) {
+                const int64_t limit = static_cast<int64_t>(mins[l]) * (100 + u) / 100;
+                lims[l] = static_cast<int16_t>(std::min<int64_t>(limit, 32767));
+            }
+            limv = _mm256_load_si256(reinterpret_cast<const __m256i*>(lims));
+        }
+    }
+    // Pass 2: first index holding the minimum, count above the limit (padding counts above).
+    __m256i gt = zero;
+    __m256i seen = zero;
+    __m256i idx = zero;
+    q = v.base;
+    k = 0;
+    for (; k <= klo; ++k, q += step) {
+        const __m256i c = load16(q);
+        gt = _mm256_sub_epi16(gt, _mm256_cmpgt_epi16(c, limv));
+        seen = _mm256_or_si256(seen, _mm256_cmpeq_epi16(c, mn));
+        idx = _mm256_sub_epi16(idx, _mm256_cmpeq_epi16(seen, zero));
+    }
+    kv = set16(k);
+    for (; k <= khi; ++k, q += step) {
+        const __m256i raw = load16(q);
+        const __m256i invalid = _mm256_cmpgt_epi16(kv, kmaxv);
+        gt = _mm256_sub_epi16(gt, _mm256_or_si256(_mm256_cmpgt_epi16(raw, limv), invalid));
+        seen = _mm256_or_si256(seen, _mm256_andnot_si256(invalid, _mm256_cmpeq_epi16(raw, mn)));
+        idx = _mm256_sub_epi16(idx, _mm256_cmpeq_epi16(seen, zero));
+        kv = _mm256_add_epi16(kv, one);
+    }
+    // Neighbours of the minimum, indices clamped to 0..khi (rows read above in every lane);
+    // the masks drop lanes whose neighbour is outside their own range.
+    alignas(32) int16_t best_l[16];
+    alignas(32) int16_t cm1[16];
+    alignas(32) int16_t cp1[16];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(best_l), idx);
+    for (int l = 0; l < 16; ++l) {
+        const int b = best_l[l];
+        const int km = b > 0 ? b - 1 : 0;
+        const int kp = b < khi ? b + 1 : khi;
+        cm1[l] = v.base[l + km * step];
+        cp1[l] = v.base[l + kp * step];
+    }
+    const __m256i cm = _mm256_load_si256(reinterpret_cast<const __m256i*>(cm1));
+    const __m256i cp = _mm256_load_si256(reinterpret_cast<const __m256i*>(cp1));
+    const __m256i nv = _mm256_and_si256(valid, n);
+    const __m256i has_m1 = _mm256_cmpgt_epi16(idx, zero);
+    const __m256i has_p1 = _mm256_cmpgt_epi16(_mm256_sub_epi16(nv, one), idx);
+    __m256i ok = valid;
+    if (g.uniqueness_pct > 0) {
+        __m256i close = _mm256_sub_epi16(set16(khi), gt);
+        close = _mm256_add_epi16(
+            close, _mm256_and_si256(has_m1, _mm256_xor_si256(_mm256_cmpgt_epi16(cm, limv), ones)));
+        close = _mm256_add_epi16(
+            close, _mm256_and_si256(has_p1, _mm256_xor_si256(_mm256_cmpgt_epi16(cp, limv), ones)));
+        ok = _mm256_andnot_si256(_mm256_cmpgt_epi16(close, zero), valid);
+    }
+    // One bit per lane: movemask gives two bits per 16-bit lane.
+    const unsigned valid_bits = static_cast<unsigned>(_mm256_movemask_epi8(valid));
+    const unsigned ok_bits = static_cast<unsigned>(_mm256_movemask_epi8(ok));
+    st.searches += __builtin_popcount(valid_bits) / 2;
+    if (ok_bits == 0)
+        return;
+    st.matches += __builtin_popcount(ok_bits) / 2;
+    const __m256i dmin = _mm256_set1_epi32(g.min_d);
+    __m256 d[2] = {_mm256_cvtepi32_ps(_mm256_add_epi32(lo32(idx), dmin)),
+                   _mm256_cvtepi32_ps(_mm256_add_epi32(hi32(idx), dmin))};
+    if (g.subpixel) {
+        // Where the fit does not apply the lane adds +0.0f, leaving d (>= 0) as it is.
+        const __m256i fit = _mm256_and_si256(has_m1, has_p1);
+        const __m256i fit32[2] = {lo32(fit), hi32(fit)};
+        const __m256i cm32[2] = {lo32(cm), hi32(cm)};
+        const __m256i cp32[2] = {lo32(cp), hi32(cp)};
+        const __m256i m32[2] = {lo32(mn), hi32(mn)};
+        for (int h = 0; h < 2; ++h) {
+            const __m256i denom = _mm256_sub_epi32(_mm256_add_epi32(cm32[h], cp32[h]),
+                                                   _mm256_add_epi32(m32[h], m32[h]));
+            const __m256i strict =
+                _mm256_andnot_si256(_mm256_or_si256(_mm256_cmpgt_epi32(m32[h], cm32[h]),
+                                                    _mm256_cmpgt_epi32(m32[h], cp32[h])),
+                                    _mm256_cmpgt_epi32(denom, _mm256_setzero_si256()));
+            const __m256 offset =
+                _mm256_div_ps(_mm256_cvtepi32_ps(_mm256_sub_epi32(cm32[h], cp32[h])),
+                              _mm256_cvtepi32_ps(_mm256_add_epi32(denom, denom)));
+            d[h] = _mm256_add_ps(
+                d[h],
+                _mm256_and_ps(_mm256_castsi256_ps(_mm256_and_si256(fit32[h], strict)), offset));
+        }
+    }
+    const __m256i ok32[2] = {lo32(ok), hi32(ok)};
+    for (int h = 0; h < 2; ++h) {
+        float* o = v.out + v.x0 + 8 * h;
+        _mm256_storeu_ps(o,
+                         _mm256_blendv_ps(_mm256_loadu_ps(o), d[h], _mm256_castsi256_ps(ok32[h])));
+    }
+}
+
+// AVX2 present and not switched off (set_match_vector_path).
+std::atomic<int>& avx2_override() {
+    static std::atomic<int> forced{-1};  // -1 = follow the CPU
+    return forced;
+}
+
+bool use_avx2() {
+    const int forced = avx2_override().load(std::memory_order_relaxed);
+    static const bool has = __builtin_cpu_supports("avx2");
+    return has && forced != 0;
+}
+#endif
+
 struct Scratch {
     std::vector<uint8_t> padded;
     std::vector<int16_t> colsum;
@@ -645,7 +873,7 @@ MatchStats match(const cv::Mat& ref, const cv::Mat& other, const cv::Mat& mask,
     std::vector<int16_t>& vt = scratch.vt;
     vt.assign(static_cast<size_t>(dp) * vs + 8, 0);
     std::vector<uint8_t>& wanted = scratch.wanted;
-    wanted.assign(w + 8, 0);
+    wanted.assign(w + 16, 0);
     for (int row = 0; row < p.window; ++row) {
         const uint8_t* a = ref.ptr<uint8_t>(row);
         load_row(row);
@@ -844,8 +1072,35 @@ MatchStats match(const cv::Mat& ref, const cv::Mat& other, const cv::Mat& mask,
         }
     };
 
+    // Every block of a row for one view: 16 columns at a time where AVX2 runs, else 8.
+#if defined(DM642_MATCH_AVX2)
+    const bool avx2 = vector_lanes && use_avx2();
+    const Geometry16 geometry{
+        w, r, xs0, xs1, nd, p.min_disparity, p.max_disparity, p.uniqueness_pct, p.subpixel};
+#endif
+    auto run_row = [&](bool right_view, const uint8_t* active, float* row_out, MatchStats& st) {
+        int x0 = xs0 & ~7;
+        while (x0 <= xs1) {
+#if defined(DM642_MATCH_AVX2)
+            if (avx2 && (x0 & 15) == 0 && x0 + 16 <= w) {
+                const View16 v{vt.data() + x0 + (right_view ? p.min_disparity : 0),
+                               right_view ? vs + 1 : vs,
+                               x0,
+                               right_view,
+                               active,
+                               row_out};
+                select_view16(v, geometry, st);
+                x0 += 16;
+                continue;
+            }
+#endif
+            run_view(x0, right_view, active, row_out, st);
+            x0 += 8;
+        }
+    };
+
     std::vector<uint8_t>& all = scratch.all;
-    all.assign(w + 8, 1);
+    all.assign(w + 16, 1);
     for (int y = r; y < h - r; ++y) {
         const bool slide = y > r;
         const uint8_t* a_in = slide ? ref.ptr<uint8_t>(y + r) : nullptr;
@@ -908,8 +1163,7 @@ MatchStats match(const cv::Mat& ref, const cv::Mat& other, const cv::Mat& mask,
             slide_to(x);
 
         float* out = disparity.ptr<float>(y);
-        for (int x0 = xs0 & ~7; x0 <= xs1; x0 += 8)
-            run_view(x0, false, m, out, stats);
+        run_row(false, m, out, stats);
         // Right view where the left-right check will read (left_right_lookup_mask).
         std::fill(wanted.begin(), wanted.end(), uint8_t{0});
         bool any_right = false;
@@ -925,8 +1179,7 @@ MatchStats match(const cv::Mat& ref, const cv::Mat& other, const cv::Mat& mask,
         if (!any_right)
             continue;
         float* rout = right_disparity.ptr<float>(y);
-        for (int x0 = xs0 & ~7; x0 <= xs1; x0 += 8)
-            run_view(x0, true, wanted.data(), rout, right_stats);
+        run_row(true, wanted.data(), rout, right_stats);
     }
     return stats;
 }
@@ -965,6 +1218,27 @@ MatchStats match_dispatch(SumWidth width, Args&&... args) {
 }
 
 }  // namespace
+
+void set_match_vector_path(MatchVectorPath path) {
+#if defined(DM642_MATCH_AVX2)
+    both_sse2::avx2_override().store(path == MatchVectorPath::kPortable ? 0 : -1,
+                                     std::memory_order_relaxed);
+#else
+    (void)path;
+#endif
+}
+
+const char* match_vector_path() {
+#if defined(DM642_MATCH_AVX2)
+    if (both_sse2::use_avx2())
+        return "avx2";
+#endif
+#if defined(__SSE2__)
+    return "sse2";
+#else
+    return "generic";
+#endif
+}
 
 float parabola_offset(int32_t c_minus, int32_t c0, int32_t c_plus) {
     const int64_t denom = static_cast<int64_t>(c_minus) - 2 * static_cast<int64_t>(c0) + c_plus;

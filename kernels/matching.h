@@ -50,6 +50,15 @@ MatchStats match_sad_reference(const cv::Mat& left, const cv::Mat& right, const 
                                const MatchParams& params, MatchReference reference,
                                cv::Mat& disparity, cv::Mat* min_cost = nullptr);
 
+// The vector path of match_sad_both's fused sweep (15-bit sums): the portable SSE2 path, or
+// its 16-lane AVX2 selection where the CPU has AVX2 (detected at run time; the build targets
+// plain SSE2). Both give bit-identical maps; kPortable forces SSE2 process-wide (tests compare
+// the two, benchmarks measure both). match_vector_path() names the path now taken: "avx2",
+// "sse2" or "generic" (no SSE2).
+enum class MatchVectorPath { kAuto, kPortable };
+void set_match_vector_path(MatchVectorPath path);
+const char* match_vector_path();
+
 // The matching pre-filter (StereoBM's idea): x-Sobel of src (3x3, BORDER_REFLECT_101), clipped
 // to [-cap, cap] and shifted by cap, so CV_8UC1 values 0..2*cap. It removes the grey offset
 // between the cameras and compresses their gain difference. cap in 1..127.

@@ -92,6 +92,72 @@ std::vector<std::optional<double>> range_errors_pct(const RunObservations& obs) 
     return out;
 }
 
+std::vector<std::optional<double>> reference_errors_pct(const RunObservations& obs) {
+    std::vector<std::optional<double>> out(obs.frames.size());
+    for (size_t i = 0; i < obs.frames.size(); ++i) {
+        if (i < obs.truth_cm.size() && i < obs.reference_cm.size() && obs.truth_cm[i] &&
+            obs.reference_cm[i] && *obs.truth_cm[i] > 0)
+            out[i] = std::abs(*obs.reference_cm[i] - *obs.truth_cm[i]) / *obs.truth_cm[i] * 100.0;
+    }
+    return out;
+}
+
+cv::Mat gt_to_capture(const cv::Mat& gt_source, const CaptureGeometry& geometry) {
+    cv::Mat out(geometry.height(), geometry.width(), CV_32FC1, cv::Scalar(-1.0f));
+    if (gt_source.empty() || gt_source.type() != CV_32FC1)
+        return out;
+    const PalFit fit = pal_fit_for(gt_source.size());
+    const double scale = fit.scale * (geometry.scale_half ? 0.5 : 1.0);
+    for (int y = 0; y < out.rows; ++y) {
+        float* o = out.ptr<float>(y);
+        for (int x = 0; x < out.cols; ++x) {
+            const cv::Point2d src = geometry.to_source({static_cast<double>(x), double(y)}, fit);
+            const long sx = std::lround(src.x);
+            const long sy = std::lround(src.y);
+            if (sx < 0 || sy < 0 || sx >= gt_source.cols || sy >= gt_source.rows)
+                continue;
+            const float g = gt_source.at<float>(static_cast<int>(sy), static_cast<int>(sx));
+            if (g >= 0)
+                o[x] = static_cast<float>(g * scale);
+        }
+    }
+    return out;
+}
+
+DisparityAccuracy disparity_accuracy(const cv::Mat& disparity, const cv::Mat& gt) {
+    DisparityAccuracy a;
+    if (disparity.size() != gt.size() || disparity.type() != CV_32FC1 || gt.type() != CV_32FC1)
+        return a;
+    int64_t bad1 = 0;
+    int64_t bad2 = 0;
+    double abs_sum = 0;
+    for (int y = 0; y < gt.rows; ++y) {
+        const float* d = disparity.ptr<float>(y);
+        const float* g = gt.ptr<float>(y);
+        for (int x = 0; x < gt.cols; ++x) {
+            if (!(g[x] >= 0))
+                continue;
+            ++a.gt_pixels;
+            if (!(d[x] >= 0))
+                continue;
+            ++a.valued_pixels;
+            const double err = std::abs(static_cast<double>(d[x]) - g[x]);
+            abs_sum += err;
+            bad1 += err > 1.0;
+            bad2 += err > 2.0;
+        }
+    }
+    if (a.gt_pixels > 0)
+        a.density = static_cast<double>(a.valued_pixels) / static_cast<double>(a.gt_pixels);
+    if (a.valued_pixels > 0) {
+        const auto n = static_cast<double>(a.valued_pixels);
+        a.bad1 = static_cast<double>(bad1) / n;
+        a.bad2 = static_cast<double>(bad2) / n;
+        a.mean_abs_error_px = abs_sum / n;
+    }
+    return a;
+}
+
 std::vector<CheckResult> run_checks(const RunObservations& obs) {
     std::vector<CheckResult> checks;
     checks.push_back(check_budget(obs));
@@ -108,7 +174,20 @@ std::vector<CheckResult> run_checks(const RunObservations& obs) {
                 ++n;
             }
         }
-        if (n == 0) {
+        if (n == 0 && obs.disparity_accuracy && obs.disparity_accuracy->valued_pixels > 0) {
+            // No distance to compare: the disparity map against its GT (100 - bad-1).
+            const double accuracy = 100.0 * (1.0 - obs.disparity_accuracy->bad1);
+            c.pass = accuracy >= *obs.accuracy_pct;
+            c.detail = fmt::format(
+                "disparity accuracy (100 - bad-1) {:.3f} % over {} pixels of frame {} "
+                "(minimum {:.3f} %)",
+                accuracy, obs.disparity_accuracy->valued_pixels, obs.disparity_accuracy->frame,
+                *obs.accuracy_pct);
+            if (!c.pass)
+                c.failures.push_back(fmt::format(
+                    "accuracy: firmware frame {} disparity accuracy {:.3f} % < {:.3f} %",
+                    obs.disparity_accuracy->frame, accuracy, *obs.accuracy_pct));
+        } else if (n == 0) {
             // A gate with nothing to measure must not pass silently.
             c.pass = false;
             c.detail = "no frame had both a distance and a ground-truth distance";

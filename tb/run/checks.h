@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "models/tvp5150/pal_fit.h"
 #include "tb/firmware/ranging_firmware.h"
 
 namespace dm642 {
@@ -22,6 +23,28 @@ struct FifoOverrun {
     sc_core::sc_time first;  // the first dropped byte
 };
 
+// The final disparity map of one frame against a ground-truth map (docs/report-format.md,
+// summary.disparity_accuracy). Only pixels where the GT is known count.
+struct DisparityAccuracy {
+    uint64_t frame = 0;         // FrameResult index
+    int64_t gt_pixels = 0;      // captured pixels with a known GT disparity
+    int64_t valued_pixels = 0;  // of those, pixels the map gives a disparity
+    double density = 0;         // valued / gt
+    double bad1 = 0;            // share of valued pixels with |d - gt| > 1 px (captured pixels)
+    double bad2 = 0;            // > 2 px
+    double mean_abs_error_px = 0;
+};
+
+// A source-image GT disparity map (CV_32FC1, negative = unknown) in the captured field's
+// geometry: each captured pixel takes the GT of the nearest source pixel it shows (through the
+// camera's PAL fit and the port's field select and 1/2 scaling), and disparities are scaled by
+// the same horizontal factor (PAL px per source px, then 1/2 when scaling). Captured pixels on
+// the black padding are unknown.
+cv::Mat gt_to_capture(const cv::Mat& gt_source, const CaptureGeometry& geometry);
+
+// disparity, gt: CV_32FC1 of one size, negative = none / unknown.
+DisparityAccuracy disparity_accuracy(const cv::Mat& disparity, const cv::Mat& gt);
+
 struct RunObservations {
     std::vector<FrameResult> frames;
     double budget_ms = 0;
@@ -30,6 +53,10 @@ struct RunObservations {
     std::vector<BufferRace> races;
     // Per frame (same order as frames): the ground-truth distance, when the scenario has one.
     std::vector<std::optional<double>> truth_cm;
+    // Per frame: another measurement of the same distance (ground_truth.reference_cm).
+    std::vector<std::optional<double>> reference_cm;
+    // The final map of the first frame that kept it, against ground_truth.disparity.
+    std::optional<DisparityAccuracy> disparity_accuracy;
     // Gates (scenario expect.*).
     uint64_t max_overruns = 0;
     uint64_t max_races = 0;
@@ -46,6 +73,8 @@ struct CheckResult {
 
 // Relative error (%) of each frame's distance against the truth; none where either is missing.
 std::vector<std::optional<double>> range_errors_pct(const RunObservations& obs);
+// The same for the reference measurement (reference_cm) against the truth.
+std::vector<std::optional<double>> reference_errors_pct(const RunObservations& obs);
 
 std::vector<CheckResult> run_checks(const RunObservations& obs);
 

@@ -22,6 +22,8 @@ struct HostStats {
     double wall_s = 0;
     double sim_s = 0;
     double peak_rss_mb = 0;
+    // Merged into report.json "host": host_kernels_json() (Table 3's host column); null = none.
+    nlohmann::json kernels;
 };
 
 constexpr int kReportSchemaVersion = 1;
@@ -31,6 +33,8 @@ nlohmann::json make_report_json(const RunObservations& obs, const std::vector<Ch
                                 const nlohmann::json& scenario, const HostStats& host,
                                 int exit_code, int expected_exit_code);
 std::string make_frames_csv(const RunObservations& obs);
+// Reads everything from the report, including "figures" (write_report_figures) when present;
+// never the "host" section, so the page is the same for two runs of the same inputs.
 std::string make_report_md(const nlohmann::json& report);
 
 }  // namespace dm642

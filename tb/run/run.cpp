@@ -17,6 +17,8 @@
 #include "models/board/board.h"
 #include "tb/firmware/ranging_firmware.h"
 #include "tb/run/checks.h"
+#include "tb/run/figures.h"
+#include "tb/run/host_kernels.h"
 #include "tb/run/report.h"
 #include "tb/run/trace_recorder.h"
 #include "tb/scenario/scenario.h"
@@ -113,24 +115,32 @@ int run_scenario(const RunOptions& options) {
     auto progress = [&](const char* what) {
         const double sim = sc_core::sc_time_stamp().to_seconds();
         const double wall = wall_s();
+        // ETA from the share of the planned simulated time still ahead at the speed so far.
+        const double planned_s =
+            (kFramePeriodMs * static_cast<double>(frames) + max_phase_ms + kTailMarginMs) / 1e3;
+        const double eta_s = sim > 0 && sim < planned_s ? wall * (planned_s - sim) / sim : 0.0;
         std::cerr << fmt::format(
-            "dm642tb: {} {}/{} frames ranged, {:.3f} s simulated, sim/wall {:.3f}\n", what,
-            obs.frames.size(), frames, sim, wall > 0 ? sim / wall : 0.0);
+            "dm642tb: {} {}/{} frames ranged, {:.3f} s simulated, sim/wall {:.3f}, ETA {:.0f} s\n",
+            what, obs.frames.size(), frames, sim, wall > 0 ? sim / wall : 0.0, eta_s);
     };
-    RangingFirmware firmware(board, config, RangingFirmware::config_from(config), geometry,
-                             [&](const FrameResult& r) {
-                                 obs.frames.push_back(r);
-                                 ++since_progress;
-                                 const double sim = sc_core::sc_time_stamp().to_seconds();
-                                 if (since_progress >= 5 || sim - last_progress_s >= 0.5) {
-                                     progress("run:");
-                                     since_progress = 0;
-                                     last_progress_s = sim;
-                                 }
-                             });
+    RangingFirmware::Config fw_config = RangingFirmware::config_from(config);
+    fw_config.keep_stage_frames = 1;  // Fig. 9, the GT comparison and the host re-run
+    RangingFirmware firmware(board, config, fw_config, geometry, [&](const FrameResult& r) {
+        obs.frames.push_back(r);
+        ++since_progress;
+        const double sim = sc_core::sc_time_stamp().to_seconds();
+        if (since_progress >= 5 || sim - last_progress_s >= 0.5) {
+            progress("run:");
+            since_progress = 0;
+            last_progress_s = sim;
+        }
+    });
 
     // timeline.json and waves.vcd: listens to the board and the firmware from t = 0.
     TraceRecorder trace(board, firmware);
+
+    FifoFillLog fill_log;
+    fill_log.attach(board, Board::kCameras);
 
     const double sim_ms =
         kFramePeriodMs * static_cast<double>(frames) + max_phase_ms + kTailMarginMs;
@@ -175,6 +185,26 @@ int run_scenario(const RunOptions& options) {
                 ? std::optional<double>(scenario.ground_truth.distance_for_frame(f.field[0]))
                 : std::nullopt);
     }
+    for (const FrameResult& f : obs.frames)
+        obs.reference_cm.push_back(
+            scenario.ground_truth.reference_cm.empty()
+                ? std::nullopt
+                : std::optional<double>(scenario.ground_truth.reference_for_frame(f.field[0])));
+    if (scenario.ground_truth.has_disparity()) {
+        const CaptureGeometry capture{config.get_string("vp.capture_field") == "field2" ? 2 : 1,
+                                      config.get_bool("vp.scale_half")};
+        for (const FrameResult& f : obs.frames) {
+            if (f.disparity.empty())
+                continue;
+            // Every frame shows pair field % distinct; the GT is of the first pair's left view.
+            if (f.field[0] % scenario.frames.distinct != 0)
+                break;
+            obs.disparity_accuracy = disparity_accuracy(
+                f.disparity, gt_to_capture(scenario.ground_truth.disparity, capture));
+            obs.disparity_accuracy->frame = f.index;
+            break;
+        }
+    }
     obs.max_overruns = scenario.expect.max_overruns;
     obs.max_races = scenario.expect.max_races;
     obs.max_drops = scenario.expect.max_drops;
@@ -200,11 +230,31 @@ int run_scenario(const RunOptions& options) {
     totals.max_fifo_fill_bytes = max_fill;
     totals.cpu_load = board.cpu().load();
     totals.emif_utilization = board.emif().utilization();
-    HostStats host{wall, sc_core::sc_time_stamp().to_seconds(), peak_rss_mb()};
-    const nlohmann::json report =
+    HostStats host{wall, sc_core::sc_time_stamp().to_seconds(), peak_rss_mb(), nullptr};
+    // Table 3's host column: the same kernels natively on the first ranged pair, after the
+    // simulation so its wall time is not in host.wall_s.
+    if (!obs.frames.empty()) {
+        if (const auto times =
+                time_host_kernels(obs.frames.front(), fw_config.pipeline, geometry)) {
+            host.kernels = host_kernels_json(*times);
+            std::cerr << host_kernels_table(*times, obs.frames.front(),
+                                            config.get_double("cpu.clock_mhz"));
+        }
+    }
+    nlohmann::json report =
         make_report_json(obs, checks, totals, config.to_json(), scenario_to_json(scenario), host,
                          exit_code, scenario.expect.exit_code);
     const std::filesystem::path dir(out_dir);
+    {
+        FigureInputs figure_inputs{out_dir, obs.budget_ms, fw_config.pipeline.max_disparity, 0};
+        const auto& ref_dsp = scenario.ground_truth.reference_dsp_ms;
+        for (double t : ref_dsp)
+            figure_inputs.reference_frame_ms += t / static_cast<double>(ref_dsp.size());
+        report["figures"] = write_report_figures(figure_inputs, obs, fill_log);
+        if (report["figures"]["plots_note"].is_string())
+            std::cerr << "dm642tb: warning: no plots: "
+                      << report["figures"]["plots_note"].get<std::string>() << "\n";
+    }
     write_text_atomic((dir / "frames.csv").string(), make_frames_csv(obs));
     write_text_atomic((dir / "report.md").string(), make_report_md(report));
     trace.finish(obs.frames);
