@@ -811,6 +811,133 @@ DM642_AVX2 void select_view16(const View16& v, const Geometry16& g, MatchStats& 
     }
 }
 
+// One row of the sweep with AVX2: the column slide and the window slide of the SSE2 loop in
+// match() with 16 (and 32) disparities per instruction; same integer sums, so the same table.
+struct RowSweep {
+    int16_t* colsum;
+    int16_t* block;
+    int16_t* vt;
+    int dp;  // a multiple of 8
+    ptrdiff_t vs;
+    int w, r, xs0, xs1;
+    int off0;  // padded-row offset of column 0 at disparity min (offset(x) = off0 - x)
+    const uint8_t* p_in;
+    const uint8_t* p_out;
+    const uint8_t* a_in;
+    const uint8_t* a_out;
+    bool slide;
+};
+
+DM642_AVX2 inline __m128i absdiff8x16(__m128i a, __m128i b) {
+    return _mm_or_si128(_mm_subs_epu8(a, b), _mm_subs_epu8(b, a));
+}
+
+DM642_AVX2 inline void slide_column_avx2(int16_t* __restrict cs, const uint8_t* __restrict bi,
+                                         const uint8_t* __restrict bo, uint8_t ai, uint8_t ao,
+                                         int dp) {
+    const __m256i va = _mm256_set1_epi8(static_cast<char>(ai));
+    const __m256i vo = _mm256_set1_epi8(static_cast<char>(ao));
+    int k = 0;
+    for (; k + 32 <= dp; k += 32) {
+        const __m256i b1 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(bi + k));
+        const __m256i b2 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(bo + k));
+        const __m256i d1 = _mm256_or_si256(_mm256_subs_epu8(va, b1), _mm256_subs_epu8(b1, va));
+        const __m256i d2 = _mm256_or_si256(_mm256_subs_epu8(vo, b2), _mm256_subs_epu8(b2, vo));
+        __m256i* c = reinterpret_cast<__m256i*>(cs + k);
+        const __m256i c0 =
+            _mm256_sub_epi16(_mm256_add_epi16(_mm256_loadu_si256(c),
+                                              _mm256_cvtepu8_epi16(_mm256_castsi256_si128(d1))),
+                             _mm256_cvtepu8_epi16(_mm256_castsi256_si128(d2)));
+        const __m256i c1 = _mm256_sub_epi16(
+            _mm256_add_epi16(_mm256_loadu_si256(c + 1),
+                             _mm256_cvtepu8_epi16(_mm256_extracti128_si256(d1, 1))),
+            _mm256_cvtepu8_epi16(_mm256_extracti128_si256(d2, 1)));
+        _mm256_storeu_si256(c, c0);
+        _mm256_storeu_si256(c + 1, c1);
+    }
+    const __m128i va16 = _mm256_castsi256_si128(va);
+    const __m128i vo16 = _mm256_castsi256_si128(vo);
+    for (; k + 16 <= dp; k += 16) {
+        const __m128i d1 =
+            absdiff8x16(va16, _mm_loadu_si128(reinterpret_cast<const __m128i*>(bi + k)));
+        const __m128i d2 =
+            absdiff8x16(vo16, _mm_loadu_si128(reinterpret_cast<const __m128i*>(bo + k)));
+        __m256i* c = reinterpret_cast<__m256i*>(cs + k);
+        _mm256_storeu_si256(
+            c, _mm256_sub_epi16(_mm256_add_epi16(_mm256_loadu_si256(c), _mm256_cvtepu8_epi16(d1)),
+                                _mm256_cvtepu8_epi16(d2)));
+    }
+    if (k < dp) {
+        const __m128i d1 =
+            absdiff8x16(va16, _mm_loadl_epi64(reinterpret_cast<const __m128i*>(bi + k)));
+        const __m128i d2 =
+            absdiff8x16(vo16, _mm_loadl_epi64(reinterpret_cast<const __m128i*>(bo + k)));
+        __m128i* c = reinterpret_cast<__m128i*>(cs + k);
+        _mm_storeu_si128(c, _mm_sub_epi16(_mm_add_epi16(_mm_loadu_si128(c), _mm_cvtepu8_epi16(d1)),
+                                          _mm_cvtepu8_epi16(d2)));
+    }
+}
+
+// wanted: the row has a pixel to search (else only the column sums move on).
+DM642_AVX2 void sweep_row_avx2(const RowSweep& s, bool wanted) {
+    const int dp = s.dp;
+    auto slide_to = [&](int x) {
+        if (s.slide) {
+            slide_column_avx2(s.colsum + static_cast<size_t>(x) * dp, s.p_in + s.off0 - x,
+                              s.p_out + s.off0 - x, s.a_in[x], s.a_out[x], dp);
+        }
+    };
+    if (!wanted) {
+        for (int x = 0; x < s.w; ++x)
+            slide_to(x);
+        return;
+    }
+    const int r = s.r;
+    for (int x = 0; x <= s.xs0 + r; ++x)
+        slide_to(x);
+    auto flush = [&](int x) {  // block of x is complete
+        const int x0 = x & ~7;
+        for (int kb = 0; kb < dp; kb += 8)
+            transpose8(s.block + kb, dp, s.vt + static_cast<size_t>(kb) * s.vs + x0, s.vs);
+    };
+    {
+        int16_t* b0 = s.block + static_cast<size_t>(s.xs0 & 7) * dp;
+        std::fill(b0, b0 + dp, int16_t{0});
+        for (int x = s.xs0 - r; x <= s.xs0 + r; ++x) {
+            const int16_t* cs = s.colsum + static_cast<size_t>(x) * dp;
+            for (int k = 0; k < dp; ++k)
+                b0[k] = static_cast<int16_t>(b0[k] + cs[k]);
+        }
+        if ((s.xs0 & 7) == 7 || s.xs0 == s.xs1)
+            flush(s.xs0);
+    }
+    for (int x = s.xs0 + 1; x <= s.xs1; ++x) {
+        slide_to(x + r);
+        const int16_t* prev = s.block + static_cast<size_t>((x - 1) & 7) * dp;
+        int16_t* box = s.block + static_cast<size_t>(x & 7) * dp;
+        const int16_t* cs_in = s.colsum + static_cast<size_t>(x + r) * dp;
+        const int16_t* cs_out = s.colsum + static_cast<size_t>(x - r - 1) * dp;
+        int k = 0;
+        for (; k + 16 <= dp; k += 16) {
+            _mm256_storeu_si256(
+                reinterpret_cast<__m256i*>(box + k),
+                _mm256_sub_epi16(_mm256_add_epi16(load16(prev + k), load16(cs_in + k)),
+                                 load16(cs_out + k)));
+        }
+        if (k < dp) {
+            const __m128i v = _mm_sub_epi16(
+                _mm_add_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(prev + k)),
+                              _mm_loadu_si128(reinterpret_cast<const __m128i*>(cs_in + k))),
+                _mm_loadu_si128(reinterpret_cast<const __m128i*>(cs_out + k)));
+            _mm_storeu_si128(reinterpret_cast<__m128i*>(box + k), v);
+        }
+        if ((x & 7) == 7 || x == s.xs1)
+            flush(x);
+    }
+    for (int x = s.xs1 + r + 1; x < s.w; ++x)
+        slide_to(x);
+}
+
 // AVX2 present and not switched off (set_match_vector_path).
 std::atomic<int>& avx2_override() {
     static std::atomic<int> forced{-1};  // -1 = follow the CPU
@@ -1075,6 +1202,10 @@ MatchStats match(const cv::Mat& ref, const cv::Mat& other, const cv::Mat& mask,
     // Every block of a row for one view: 16 columns at a time where AVX2 runs, else 8.
 #if defined(DM642_MATCH_AVX2)
     const bool avx2 = vector_lanes && use_avx2();
+#else
+    constexpr bool avx2 = false;
+#endif
+#if defined(DM642_MATCH_AVX2)
     const Geometry16 geometry{
         w, r, xs0, xs1, nd, p.min_disparity, p.max_disparity, p.uniqueness_pct, p.subpixel};
 #endif
@@ -1119,48 +1250,60 @@ MatchStats match(const cv::Mat& ref, const cv::Mat& other, const cv::Mat& mask,
         bool row_wanted = false;
         for (int x = xs0; x <= xs1 && !row_wanted; ++x)
             row_wanted = m[x] != 0;
+#if defined(DM642_MATCH_AVX2)
+        if (avx2) {
+            const RowSweep sweep{
+                colsum.data(),           block.data(), vt.data(), dp,   vs,    w,    r, xs0, xs1,
+                w - 1 + p.min_disparity, p_in,         p_out,     a_in, a_out, slide};
+            sweep_row_avx2(sweep, row_wanted);
+        }
+#endif
         if (!row_wanted) {
-            for (int x = 0; x < w; ++x)
-                slide_to(x);
+            if (!avx2) {
+                for (int x = 0; x < w; ++x)
+                    slide_to(x);
+            }
             continue;
         }
-        for (int x = 0; x <= xs0 + r; ++x)
-            slide_to(x);
-        auto flush = [&](int x) {  // block of x is complete
-            const int x0 = x & ~7;
-            for (int kb = 0; kb < dp; kb += 8)
-                transpose8(block.data() + kb, dp, vt.data() + static_cast<size_t>(kb) * vs + x0,
-                           vs);
-        };
-        {
-            int16_t* b0 = block.data() + static_cast<size_t>(xs0 & 7) * dp;
-            std::fill(b0, b0 + dp, int16_t{0});
-            for (int x = xs0 - r; x <= xs0 + r; ++x) {
-                const int16_t* cs = colsum.data() + static_cast<size_t>(x) * dp;
-                for (int k = 0; k < dp; ++k)
-                    b0[k] = static_cast<int16_t>(b0[k] + cs[k]);
+        if (!avx2) {
+            for (int x = 0; x <= xs0 + r; ++x)
+                slide_to(x);
+            auto flush = [&](int x) {  // block of x is complete
+                const int x0 = x & ~7;
+                for (int kb = 0; kb < dp; kb += 8)
+                    transpose8(block.data() + kb, dp, vt.data() + static_cast<size_t>(kb) * vs + x0,
+                               vs);
+            };
+            {
+                int16_t* b0 = block.data() + static_cast<size_t>(xs0 & 7) * dp;
+                std::fill(b0, b0 + dp, int16_t{0});
+                for (int x = xs0 - r; x <= xs0 + r; ++x) {
+                    const int16_t* cs = colsum.data() + static_cast<size_t>(x) * dp;
+                    for (int k = 0; k < dp; ++k)
+                        b0[k] = static_cast<int16_t>(b0[k] + cs[k]);
+                }
+                if ((xs0 & 7) == 7 || xs0 == xs1)
+                    flush(xs0);
             }
-            if ((xs0 & 7) == 7 || xs0 == xs1)
-                flush(xs0);
-        }
-        for (int x = xs0 + 1; x <= xs1; ++x) {
-            slide_to(x + r);
-            const int16_t* prev = block.data() + static_cast<size_t>((x - 1) & 7) * dp;
-            int16_t* box = block.data() + static_cast<size_t>(x & 7) * dp;
-            const int16_t* cs_in = colsum.data() + static_cast<size_t>(x + r) * dp;
-            const int16_t* cs_out = colsum.data() + static_cast<size_t>(x - r - 1) * dp;
-            for (int k = 0; k < dp; k += 8) {
-                const __m128i v = _mm_sub_epi16(
-                    _mm_add_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(prev + k)),
-                                  _mm_loadu_si128(reinterpret_cast<const __m128i*>(cs_in + k))),
-                    _mm_loadu_si128(reinterpret_cast<const __m128i*>(cs_out + k)));
-                _mm_storeu_si128(reinterpret_cast<__m128i*>(box + k), v);
+            for (int x = xs0 + 1; x <= xs1; ++x) {
+                slide_to(x + r);
+                const int16_t* prev = block.data() + static_cast<size_t>((x - 1) & 7) * dp;
+                int16_t* box = block.data() + static_cast<size_t>(x & 7) * dp;
+                const int16_t* cs_in = colsum.data() + static_cast<size_t>(x + r) * dp;
+                const int16_t* cs_out = colsum.data() + static_cast<size_t>(x - r - 1) * dp;
+                for (int k = 0; k < dp; k += 8) {
+                    const __m128i v = _mm_sub_epi16(
+                        _mm_add_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(prev + k)),
+                                      _mm_loadu_si128(reinterpret_cast<const __m128i*>(cs_in + k))),
+                        _mm_loadu_si128(reinterpret_cast<const __m128i*>(cs_out + k)));
+                    _mm_storeu_si128(reinterpret_cast<__m128i*>(box + k), v);
+                }
+                if ((x & 7) == 7 || x == xs1)
+                    flush(x);
             }
-            if ((x & 7) == 7 || x == xs1)
-                flush(x);
+            for (int x = xs1 + r + 1; x < w; ++x)
+                slide_to(x);
         }
-        for (int x = xs1 + r + 1; x < w; ++x)
-            slide_to(x);
 
         float* out = disparity.ptr<float>(y);
         run_row(false, m, out, stats);
