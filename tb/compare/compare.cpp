@@ -199,8 +199,11 @@ void judge(Figure& f) {
         return;
     }
     if (!f.baseline) {
-        f.verdict = Verdict::kNotGated;
-        f.note = "not in the baseline";
+        // A check the baseline did not run that fails now (an interrupted run's "completion",
+        // a checker added since) is a failure the baseline did not have.
+        const bool failing_check = f.kind == FigureKind::kCheck && *f.current == 0;
+        f.verdict = failing_check ? Verdict::kRegression : Verdict::kNotGated;
+        f.note = failing_check ? "failing, not in the baseline" : "not in the baseline";
         return;
     }
     const double worse = f.higher_is_worse ? *f.current - *f.baseline : *f.baseline - *f.current;
@@ -396,6 +399,10 @@ nlohmann::json load_report(const std::string& path, std::string* resolved_path) 
 Comparison compare_reports(const nlohmann::json& current, const std::string& current_file,
                            const nlohmann::json& baseline, const std::string& baseline_file,
                            const CompareOptions& options) {
+    if (!std::isfinite(options.tolerance_pct) || options.tolerance_pct < 0)
+        throw_input_error(
+            "", "--tolerance",
+            fmt::format("expected a non-negative number of %, got {}", options.tolerance_pct));
     Comparison c;
     c.current_file = current_file;
     c.baseline_file = baseline_file;

@@ -5,6 +5,7 @@
 #include <libxml/parser.h>
 #include <libxml/tree.h>
 
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -210,6 +211,29 @@ TEST(Compare, ACheckThatPassedAndNowFailsIsARegression) {
     }
     EXPECT_TRUE(seen);
     EXPECT_EQ(c.regressions(), 1u);
+}
+
+TEST(Compare, AFailingCheckTheBaselineDidNotRunIsARegressionAPassingOneIsNot) {
+    json now = make_report();
+    now["checks"].push_back({{"name", "completion"}, {"pass", false}, {"detail", ""}});
+    now["checks"].push_back({{"name", "faults"}, {"pass", true}, {"detail", ""}});
+    const Comparison c = compare(now, make_report());
+    EXPECT_EQ(c.regressions(), 1u);
+    for (const Figure& f : c.figures) {
+        if (f.name == "completion") {
+            EXPECT_EQ(f.verdict, Verdict::kRegression);
+        }
+        if (f.name == "faults") {
+            EXPECT_EQ(f.verdict, Verdict::kNotGated);
+        }
+    }
+}
+
+TEST(Compare, ANegativeOrNotANumberToleranceIsAnInputError) {
+    for (double t : {-1.0, std::nan(""), HUGE_VAL}) {
+        const std::string e = input_error([&] { compare(make_report(), make_report(), t); });
+        EXPECT_EQ(e.rfind("--tolerance: expected a non-negative number of %", 0), 0u) << e;
+    }
 }
 
 TEST(Compare, UtilisationAndHostFiguresAreShownButNeverGate) {
