@@ -135,8 +135,17 @@ void BM_match_both(benchmark::State& state) {
         benchmark::DoNotOptimize(dl.data);
     }
     set_pixels(state, s.left);
+    state.SetLabel(match_vector_path());
 }
 BENCHMARK(BM_match_both);
+
+// The same with the portable SSE2 path forced (kernels/matching.h), for the AVX2 gain.
+void BM_match_both_portable(benchmark::State& state) {
+    set_match_vector_path(MatchVectorPath::kPortable);
+    BM_match_both(state);
+    set_match_vector_path(MatchVectorPath::kAuto);
+}
+BENCHMARK(BM_match_both_portable);
 
 void BM_confidence(benchmark::State& state) {
     const Stages& s = stages();
