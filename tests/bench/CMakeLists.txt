@@ -22,4 +22,9 @@ dm642_target(guard_pipeline)
 add_test(NAME speed.callgrind_pipeline
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/callgrind_guard.sh $<TARGET_FILE:guard_pipeline>
                  ${CMAKE_CURRENT_SOURCE_DIR}/guard_reference.txt tsukuba)
-set_tests_properties(speed.callgrind_pipeline PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+# The portable SSE2 path too, which CPUs with AVX2 never take by themselves.
+add_test(NAME speed.callgrind_pipeline_portable
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/callgrind_guard.sh $<TARGET_FILE:guard_pipeline>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/guard_reference.txt tsukuba portable)
+set_tests_properties(speed.callgrind_pipeline speed.callgrind_pipeline_portable
+                     PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -5,11 +5,13 @@
 # does not flake. It fails when the count moves more than the tolerance either way: up is a
 # slowdown; down means the reference is stale and would hide the next slowdown, so it is
 # updated with the command printed below (docs/performance.md "Speed guard").
-# Usage: callgrind_guard.sh GUARD_BINARY REFERENCE_FILE [PAIR]. Exit 0 pass, 1 fail, 77 skip.
+# Usage: callgrind_guard.sh GUARD_BINARY REFERENCE_FILE [PAIR [MODE]] (MODE pipeline or
+# portable, see guard_pipeline.cpp). Exit 0 pass, 1 fail, 77 skip.
 set -euo pipefail
 guard=$1
 reference=$2
 pair=${3:-tsukuba}
+mode=${4:-pipeline}
 if ! command -v valgrind >/dev/null 2>&1; then
     echo "callgrind_guard: valgrind not installed: skipped"
     exit 77
@@ -17,7 +19,9 @@ fi
 # glibc (memcpy, memset) and OpenCV pick their vector routines from the CPU at run time, so the
 # count belongs to a CPU class: each class has its own reference line.
 cpu=$("$guard" --cpu-class)
-key="$pair $cpu"
+key="$pair"
+[[ $mode == pipeline ]] || key="$pair-$mode"
+key="$key $cpu"
 line=$(grep -E "^$key [0-9]+ [0-9.]+$" "$reference" || true)
 if [[ -z $line ]]; then
     echo "callgrind_guard: no reference for '$key' in $reference: skipped"
@@ -27,7 +31,7 @@ read -r _ _ ref tol <<<"$line"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 valgrind --tool=callgrind --callgrind-out-file="$work/cg.out" --toggle-collect='*measured_run*' \
-    "$guard" "$pair" >"$work/stdout" 2>"$work/log"
+    "$guard" "$pair" "$mode" >"$work/stdout" 2>"$work/log"
 count=$(sed -n 's/^==[0-9]*== Collected : \([0-9]*\)$/\1/p' "$work/log")
 if [[ -z $count ]]; then
     echo "callgrind_guard: no instruction count in valgrind's output:" >&2

@@ -6,7 +6,8 @@
 // and the process set-up out of the figure.
 // `guard_pipeline --cpu-class` names the reference line that applies on this CPU;
 // `guard_pipeline PAIR stereobm` measures OpenCV StereoBM (single thread) the same way, for the
-// instruction ratio in docs/performance.md.
+// instruction ratio in docs/performance.md; `guard_pipeline PAIR portable` our pipeline with the
+// matching's portable SSE2 path forced (kernels/matching.h).
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -51,14 +52,23 @@ int main(int argc, char** argv) {
         return 0;
     }
     const std::string name = argc > 1 ? argv[1] : "tsukuba";
-    const bool bm = argc > 2 && std::string(argv[2]) == "stereobm";
+    const std::string mode = argc > 2 ? argv[2] : "pipeline";
+    if (mode != "pipeline" && mode != "stereobm" && mode != "portable") {
+        std::fprintf(stderr, "guard_pipeline: mode '%s' is not pipeline, portable or stereobm\n",
+                     mode.c_str());
+        return 2;
+    }
+    const bool bm = mode == "stereobm";
+    if (mode == "portable")
+        dm642::set_match_vector_path(dm642::MatchVectorPath::kPortable);
     cv::setNumThreads(1);
     try {
         const dm642::MiddleburyPair pair = dm642::load_middlebury_pair(DM642_TEST_DATA, name);
         warm_up(pair.left, pair.right, bm);
         const int64_t valid = measured_run(pair.left, pair.right, bm);
-        std::printf("guard_pipeline %s %s: %lld valid disparities\n", name.c_str(),
-                    bm ? "stereobm" : "pipeline", static_cast<long long>(valid));
+        std::printf("guard_pipeline %s %s (%s): %lld valid disparities\n", name.c_str(),
+                    mode.c_str(), bm ? "OpenCV" : dm642::match_vector_path(),
+                    static_cast<long long>(valid));
     } catch (const std::exception& e) {
         std::fprintf(stderr, "guard_pipeline: %s\n", e.what());
         return 2;

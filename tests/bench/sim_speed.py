@@ -1,0 +1,109 @@
+#!/usr/bin/env python3
+"""Simulation speed, modelling overhead and frame scaling of `dm642tb run` (issue 8).
+
+A benchmark, not a test: it runs the binary on a scenario for several run.frames values,
+a few repetitions each, and prints medians from report.json `host` (see docs/performance.md):
+
+  sim_to_cpu     simulated seconds per CPU second of the simulation (one core, load-independent)
+  sim_to_wall    the same per wall second (what report.json host.sim_to_wall says)
+  delta/s        SystemC delta cycles per CPU second (host.speed.delta_cycles_per_cpu_s)
+  kernel_ms      the native kernels on the first ranged pair, CPU ms (host.speed.kernel_ms)
+  platform_ms    CPU ms per ranged frame minus kernel_ms
+  overhead       run CPU / (ranged frames x kernel_ms) - 1
+  process_cpu_s  the whole process (start-up, image decoding, reports included)
+
+Usage: tests/bench/sim_speed.py [--bin build/release/bin/dm642tb]
+       [--scenario traces/default/scenario.yaml] [--frames 25,100,400] [--reps 3]
+"""
+import argparse
+import json
+import os
+import resource
+import statistics
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def run_once(binary, scenario, frames, out_dir):
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    proc = subprocess.run([binary, "run", scenario, "--set", f"run.frames={frames}", "--out",
+                           out_dir], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if proc.returncode not in (0, 1):
+        sys.exit(f"sim_speed: {binary} exited {proc.returncode}: {proc.stderr.strip()[-500:]}")
+    with open(os.path.join(out_dir, "report.json")) as f:
+        report = json.load(f)
+    host = report["host"]
+    speed = host.get("speed", {})
+    process_cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return {
+        "ranged": report["summary"]["frames"],
+        "sim_s": host["sim_s"],
+        "wall_s": host["wall_s"],
+        "cpu_s": speed.get("cpu_s"),
+        "sim_to_cpu": speed.get("sim_to_cpu"),
+        "sim_to_wall": host["sim_to_wall"],
+        "delta_per_s": speed.get("delta_cycles_per_cpu_s"),
+        "kernel_ms": speed.get("kernel_ms"),
+        "platform_ms": speed.get("platform_ms"),
+        "overhead": speed.get("modelling_overhead"),
+        "rss_mb": host["peak_rss_mb"],
+        "process_cpu_s": process_cpu,
+    }
+
+
+def median(rows, key):
+    values = [r[key] for r in rows if r.get(key) is not None]
+    return statistics.median(values) if values else None
+
+
+def fmt(v, spec):
+    return "-" if v is None else format(v, spec)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--bin", default=os.path.join(ROOT, "build/release/bin/dm642tb"))
+    ap.add_argument("--scenario", default=os.path.join(ROOT, "traces/default/scenario.yaml"))
+    ap.add_argument("--frames", default="25,100,400")
+    ap.add_argument("--reps", type=int, default=3)
+    args = ap.parse_args()
+    counts = [int(x) for x in args.frames.split(",")]
+    results = {}
+    with tempfile.TemporaryDirectory(prefix="sim_speed.") as tmp:
+        # Interleave the sizes so a change in machine load hits all of them alike.
+        for rep in range(args.reps):
+            for n in counts:
+                row = run_once(args.bin, args.scenario, n, os.path.join(tmp, f"{n}_{rep}"))
+                results.setdefault(n, []).append(row)
+    print(f"binary {args.bin}, scenario {os.path.relpath(args.scenario, ROOT)}, "
+          f"{args.reps} repetitions, medians")
+    print("frames ranged sim_s  cpu_s  sim/cpu sim/wall delta/s  kernel_ms platform_ms "
+          "overhead process_cpu_s rss_mb")
+    for n in counts:
+        rows = results[n]
+        ov = median(rows, "overhead")
+        print(f"{n:6d} {median(rows, 'ranged'):6.0f} {median(rows, 'sim_s'):6.3f} "
+              f"{fmt(median(rows, 'cpu_s'), '6.3f')} {fmt(median(rows, 'sim_to_cpu'), '7.2f')} "
+              f"{median(rows, 'sim_to_wall'):8.2f} {fmt(median(rows, 'delta_per_s'), '7.3g')} "
+              f"{fmt(median(rows, 'kernel_ms'), '9.2f')} {fmt(median(rows, 'platform_ms'), '11.2f')} "
+              f"{'-' if ov is None else format(100 * ov, '7.0f') + '%'} "
+              f"{median(rows, 'process_cpu_s'):13.3f} {median(rows, 'rss_mb'):6.1f}")
+    # Scaling: CPU per simulated second should not grow with the run (linear cost), and the
+    # peak RSS should stay flat.
+    first, last = counts[0], counts[-1]
+    c0 = median(results[first], "cpu_s")
+    c1 = median(results[last], "cpu_s")
+    s0 = median(results[first], "sim_s")
+    s1 = median(results[last], "sim_s")
+    if c0 and c1:
+        print(f"scaling {first}->{last} frames: cpu per simulated s {c0 / s0:.3f} -> {c1 / s1:.3f} "
+              f"(ratio {c1 / s1 / (c0 / s0):.2f}; 1.00 = linear), peak RSS "
+              f"{median(results[first], 'rss_mb'):.1f} -> {median(results[last], 'rss_mb'):.1f} MB")
+
+
+if __name__ == "__main__":
+    main()
