@@ -58,10 +58,16 @@ TEST_P(TraceBaseline, RunMatchesItsBaseline) {
         {"compare", (out / "report.json").string(), (kTraces / name / "baseline.json").string(),
          "--strict-config", "--junit", junit.string()},
         "baseline_compare_" + name);
-    EXPECT_EQ(cmp.exit_code, 0) << "traces/" << name
-                                << " moved from its baseline; if deliberate, run "
-                                   "tb/scripts/update-baselines.sh\n"
-                                << cmp.out << cmp.err;
+    if (cmp.exit_code != 0) {
+        // A strict refusal (exit 2) has no table: the lenient comparison shows what moved.
+        const RunResult table = run_dm642tb({"compare", (out / "report.json").string(),
+                                             (kTraces / name / "baseline.json").string()},
+                                            "baseline_table_" + name);
+        ADD_FAILURE() << "traces/" << name
+                      << " moved from its baseline; if deliberate, run "
+                         "tb/scripts/update-baselines.sh\n"
+                      << cmp.err << table.out << table.err;
+    }
     EXPECT_NE(cmp.out.find("**Verdict: PASS**"), std::string::npos) << cmp.out;
     const std::string xml = slurp(junit.string());
     EXPECT_NE(xml.find("<testsuites name=\"dm642tb compare\""), std::string::npos) << xml;
