@@ -17,8 +17,10 @@
 #include "models/board/board.h"
 #include "tb/firmware/ranging_firmware.h"
 #include "tb/run/checks.h"
+#include "tb/run/fault_checks.h"
 #include "tb/run/figures.h"
 #include "tb/run/host_kernels.h"
+#include "tb/run/raw_source.h"
 #include "tb/run/report.h"
 #include "tb/run/trace_recorder.h"
 #include "tb/scenario/scenario.h"
@@ -53,13 +55,6 @@ int run_scenario(const RunOptions& options) {
     setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 1);
     const Scenario scenario = load_scenario(options.scenario_path);
     const Config config = make_run_config(scenario, options.set_assignments);
-    if (scenario.frames.kind != ScenarioFrames::Kind::kImages)
-        throw InputError(scenario.path +
-                         ": frames.bt656: raw BT.656 captures are not replayed by `run` yet "
-                         "(use frames.pairs)");
-    if (!scenario.faults.empty())
-        std::cerr << "dm642tb: warning: " << scenario.faults.size()
-                  << " fault(s) in the scenario are not injected by this version of `run`\n";
 
     const int64_t run_frames = config.get_int("run.frames");
     const uint64_t frames =
@@ -94,8 +89,13 @@ int run_scenario(const RunOptions& options) {
     }
     board_options.traffic = scenario.traffic.requests;
     board_options.traffic_priority = scenario.traffic.priority;
+    board_options.faults = board_faults(scenario);
     Board board("board", config, board_options);
     for (unsigned cam = 0; cam < Board::kCameras; ++cam) {
+        if (scenario.frames.kind == ScenarioFrames::Kind::kBt656) {
+            board.camera(cam).set_raw_source(raw_capture_source(scenario, cam));
+            continue;
+        }
         board.set_frame_source(
             cam, [&images, cam](uint64_t k) -> cv::Mat { return images[k % images.size()][cam]; });
     }
@@ -210,7 +210,9 @@ int run_scenario(const RunOptions& options) {
     obs.max_drops = scenario.expect.max_drops;
     obs.accuracy_pct = scenario.expect.accuracy_pct;
 
-    const std::vector<CheckResult> checks = run_checks(obs);
+    std::vector<CheckResult> checks = run_checks(obs);
+    const FaultReport fault_report = check_faults(scenario, board);
+    checks.push_back(fault_report.check);
     int exit_code = 0;
     for (const CheckResult& c : checks) {
         if (!c.pass) {
@@ -244,6 +246,7 @@ int run_scenario(const RunOptions& options) {
     nlohmann::json report =
         make_report_json(obs, checks, totals, config.to_json(), scenario_to_json(scenario), host,
                          exit_code, scenario.expect.exit_code);
+    report["faults"] = fault_report.json;
     const std::filesystem::path dir(out_dir);
     {
         FigureInputs figure_inputs{out_dir, obs.budget_ms, fw_config.pipeline.max_disparity, 0};

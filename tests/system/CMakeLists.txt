@@ -24,6 +24,9 @@ dm642_add_system_test(system_range SOURCES range/test_range_cli.cpp LIBS dm642_k
 # run/: `dm642tb run` on the default trace (4 frames): exit code vs checks, report keys, frames.csv,
 # byte-identical repeat outside "host", bad --set and missing scenario (exit 2).
 dm642_add_system_test(system_run SOURCES run/test_run_cli.cpp)
+# run/test_run_faults.cpp: every fault type injected (exit 1, FAIL lines with component and
+# time, report.json faults) and traces/bt656 raw captures ranging as their source pictures.
+dm642_add_system_test(system_run_faults SOURCES run/test_run_faults.cpp TIMEOUT 300)
 # sweep/: `dm642tb sweep` / `sweep-merge` on the default trace (2 frames, 2x2 grid): shards
 # merged equal the whole sweep, resume, interruption, bad arguments (exit 2).
 dm642_add_system_test(system_sweep SOURCES sweep/test_sweep_cli.cpp TIMEOUT 600)
