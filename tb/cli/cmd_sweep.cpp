@@ -16,13 +16,18 @@ Command add_sweep_command(CLI::App& app) {
     o->jobs = std::max(1u, std::thread::hardware_concurrency());
     sub->add_option("scenario", o->scenario_path, "scenario file (docs/scenario-format.md)")
         ->required();
-    sub->add_option("--grid", o->grids, "swept parameter name=v1,v2,... (repeatable)")->required();
-    sub->add_option("--set", o->sets, "parameter fixed for every point, name=value (repeatable)");
+    // One value per occurrence, so `--grid k=a,b SCENARIO` leaves the scenario positional.
+    sub->add_option("--grid", o->grids, "swept parameter name=v1,v2,... (repeatable)")
+        ->required()
+        ->allow_extra_args(false);
+    sub->add_option("--set", o->sets, "parameter fixed for every point, name=value (repeatable)")
+        ->allow_extra_args(false);
     sub->add_option("--design", o->design,
                     "full (every combination) or ofat (one factor at a time from the first "
                     "levels)")
         ->capture_default_str();
-    sub->add_option("--jobs", o->jobs, "points run at the same time (default: CPU count)");
+    sub->add_option("--jobs", o->jobs, "points run at the same time (default: CPU count)")
+        ->check(CLI::Range(size_t{1}, size_t{1024}));
     sub->add_option("--shard", o->shard, "run only share I of N (points with index % N == I-1)");
     sub->add_option("--out", o->out_dir, "output folder (rerunning into it resumes)")->required();
     return {sub, [o]() { return run_sweep(*o); }};

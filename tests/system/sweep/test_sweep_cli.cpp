@@ -139,6 +139,12 @@ TEST(SweepCli, BadArgumentsExitTwoBeforeAnyPointRuns) {
         EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
         EXPECT_FALSE(fs::exists(out / "points")) << c.message;
     }
+    // Options before the positional: each --grid takes one value, the scenario stays itself.
+    const RunResult order = run_dm642tb(
+        {"sweep", "--grid", "cpu.clock_mhz=0", kScenario, "--out", out.string()}, "order");
+    EXPECT_EQ(order.exit_code, 2);
+    EXPECT_NE(order.err.find("--grid: cpu.clock_mhz: '0' is not valid"), std::string::npos)
+        << order.err;
     const RunResult missing = run_dm642tb(
         {"sweep", "nope.yaml", "--grid", "cpu.clock_mhz=500", "--out", out.string()}, "missing");
     EXPECT_EQ(missing.exit_code, 2);
@@ -149,16 +155,9 @@ TEST(SweepCli, BadArgumentsExitTwoBeforeAnyPointRuns) {
     EXPECT_NE(not_sweep.err.find("sweep.json"), std::string::npos) << not_sweep.err;
 }
 
-// SIGTERM while points run: no more are launched, running ones finish, the results cover the
-// finished points and summary.md says it was interrupted; the same command then completes it.
-TEST(SweepCli, InterruptKeepsFinishedPointsAndTheRerunCompletes) {
-    const fs::path out = fresh_dir("interrupt");
-    const std::vector<std::string> args = {"sweep",  kScenario, "--grid", "run.frames=1,2,3,4,5,6",
-                                           "--jobs", "1",       "--out",  out.string()};
-    const fs::path log = fs::path(DM642_SYSTEM_OUT) / "logs" / "interrupt.err";
+pid_t spawn_dm642tb(const std::vector<std::string>& args, const fs::path& log) {
     fs::create_directories(log.parent_path());
     const pid_t pid = fork();
-    ASSERT_GE(pid, 0);
     if (pid == 0) {
         std::vector<char*> argv;
         const std::string binary = DM642TB_BINARY;
@@ -171,11 +170,27 @@ TEST(SweepCli, InterruptKeepsFinishedPointsAndTheRerunCompletes) {
         execv(binary.c_str(), argv.data());
         _exit(98);
     }
-    // Signal as soon as the first point has finished (its point.json is written then).
+    return pid;
+}
+
+bool wait_for_file(const fs::path& path) {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(100);
-    while (!fs::exists(out / "points/p0000/point.json") &&
-           std::chrono::steady_clock::now() < deadline)
+    while (!fs::exists(path) && std::chrono::steady_clock::now() < deadline)
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    return fs::exists(path);
+}
+
+// SIGTERM while points run: no more are launched, running ones finish, the results cover the
+// finished points and summary.md says it was interrupted; the same command then completes it.
+TEST(SweepCli, InterruptKeepsFinishedPointsAndTheRerunCompletes) {
+    const fs::path out = fresh_dir("interrupt");
+    const std::vector<std::string> args = {"sweep",  kScenario, "--grid", "run.frames=1,2,3,4,5,6",
+                                           "--jobs", "1",       "--out",  out.string()};
+    const fs::path log = fs::path(DM642_SYSTEM_OUT) / "logs" / "interrupt.err";
+    const pid_t pid = spawn_dm642tb(args, log);
+    ASSERT_GE(pid, 0);
+    // Signal as soon as the first point has finished (its point.json is written then).
+    EXPECT_TRUE(wait_for_file(out / "points/p0000/point.json"));
     kill(pid, SIGTERM);
     int status = 0;
     waitpid(pid, &status, 0);
@@ -196,6 +211,49 @@ TEST(SweepCli, InterruptKeepsFinishedPointsAndTheRerunCompletes) {
         << rerun.err;
     EXPECT_EQ(rows(slurp((out / "results.csv").string())), 6u);
     EXPECT_EQ(slurp((out / "summary.md").string()).find("INTERRUPTED"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace dm642
+
+namespace dm642 {
+namespace {
+
+// A second signal stops the running points too: their folders go (an interrupted run's report
+// is not the point's result), what finished stays, and the rerun completes the sweep.
+TEST(SweepCli, SecondSignalStopsRunningPointsWhichRunAgainOnResume) {
+    const fs::path out = fresh_dir("interrupt2");
+    const std::vector<std::string> args = {"sweep",  kScenario, "--grid", "run.frames=1,8,9,10",
+                                           "--jobs", "1",       "--out",  out.string()};
+    const pid_t pid = spawn_dm642tb(args, fs::path(DM642_SYSTEM_OUT) / "logs" / "interrupt2.err");
+    ASSERT_GE(pid, 0);
+    // p0001 (8 frames) is running once p0000 has finished.
+    EXPECT_TRUE(wait_for_file(out / "points/p0000/point.json"));
+    kill(pid, SIGTERM);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    kill(pid, SIGTERM);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    const std::string err =
+        slurp((fs::path(DM642_SYSTEM_OUT) / "logs" / "interrupt2.err").string());
+    ASSERT_TRUE(WIFEXITED(status)) << err;
+    EXPECT_EQ(WEXITSTATUS(status), 1) << err;
+    EXPECT_NE(slurp((out / "summary.md").string()).find("**INTERRUPTED**"), std::string::npos);
+    // Every point folder left is a finished, uninterrupted result.
+    size_t kept = 0;
+    for (const auto& entry : fs::directory_iterator(out / "points")) {
+        const nlohmann::json report =
+            nlohmann::json::parse(slurp((entry.path() / "report.json").string()));
+        EXPECT_FALSE(report["verdict"].value("interrupted", false)) << entry.path();
+        ++kept;
+    }
+    EXPECT_GE(kept, 1u);
+    EXPECT_LT(kept, 4u) << err;
+    EXPECT_EQ(rows(slurp((out / "results.csv").string())), kept);
+    const RunResult rerun = run_dm642tb(args, "interrupt2_rerun");
+    ASSERT_EQ(rerun.exit_code, 0) << rerun.err;
+    EXPECT_NE(rerun.err.find(std::to_string(4 - kept) + " to run"), std::string::npos) << rerun.err;
+    EXPECT_EQ(rows(slurp((out / "results.csv").string())), 4u);
 }
 
 }  // namespace
