@@ -22,9 +22,18 @@ void Bus::map(uint64_t base, uint64_t size, unsigned target_index, std::string t
 }
 
 const Bus::Mapping* Bus::decode(uint64_t address) const {
-    for (const Mapping& m : map_) {
+    // Mappings never overlap, so the first match is the only one.
+    if (last_hit_ < map_.size()) {
+        const Mapping& m = map_[last_hit_];
         if (address >= m.base && address - m.base < m.size)
             return &m;
+    }
+    for (size_t i = 0; i < map_.size(); ++i) {
+        const Mapping& m = map_[i];
+        if (address >= m.base && address - m.base < m.size) {
+            last_hit_ = i;
+            return &m;
+        }
     }
     return nullptr;
 }

@@ -44,6 +44,9 @@ private:
     void invalidate_direct_mem_ptr(int id, sc_dt::uint64 start, sc_dt::uint64 end);
 
     std::vector<Mapping> map_;
+    // Index of the last mapping hit: a master's transactions come in runs to one target
+    // (EDMA bursts, line fills), so most decodes end at the first comparison.
+    mutable size_t last_hit_ = 0;
     uint64_t decode_errors_ = 0;
 };
 

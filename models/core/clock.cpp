@@ -1,6 +1,8 @@
 #include "models/core/clock.h"
 
 #include <cmath>
+#include <limits>
+#include <numeric>
 #include <stdexcept>
 
 namespace dm642 {
@@ -15,16 +17,27 @@ ClockDomain::ClockDomain(std::string name, uint64_t frequency_hz)
     if (frequency_hz_ == 0) {
         throw std::invalid_argument("clock " + name_ + ": frequency must be positive");
     }
+    const uint64_t g = std::gcd(kPsPerSecond, frequency_hz_);
+    num_ = kPsPerSecond / g;
+    den_ = frequency_hz_ / g;
+    constexpr uint64_t kMax = std::numeric_limits<uint64_t>::max();
+    max_fast_cycles_ = (kMax - (den_ - 1)) / num_;
+    max_fast_ps_ = kMax / den_;
 }
 
 sc_core::sc_time ClockDomain::time_of_cycle(uint64_t cycles) const {
     // Rounded up: the first picosecond at or after the true edge, so cycle_at() inverts it.
+    if (cycles <= max_fast_cycles_)
+        return from_ps((cycles * num_ + den_ - 1) / den_);
     const u128 ps = (static_cast<u128>(cycles) * kPsPerSecond + frequency_hz_ - 1) / frequency_hz_;
     return from_ps(static_cast<uint64_t>(ps));
 }
 
 uint64_t ClockDomain::cycle_at(const sc_core::sc_time& t) const {
-    const u128 cycles = static_cast<u128>(to_ps(t)) * frequency_hz_ / kPsPerSecond;
+    const uint64_t ps = to_ps(t);
+    if (ps <= max_fast_ps_)
+        return ps * den_ / num_;
+    const u128 cycles = static_cast<u128>(ps) * frequency_hz_ / kPsPerSecond;
     return static_cast<uint64_t>(cycles);
 }
 

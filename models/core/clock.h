@@ -33,6 +33,14 @@ public:
 private:
     std::string name_;
     uint64_t frequency_hz_;
+    // 1e12 / f as the reduced fraction num_ / den_: every model converts cycles and times
+    // several times per transaction, and with the fraction reduced the products fit 64 bits
+    // for any realistic run (the 128-bit path remains for the rest), which avoids a 128-bit
+    // division per conversion. Results are identical either way.
+    uint64_t num_ = 0;
+    uint64_t den_ = 1;
+    uint64_t max_fast_cycles_ = 0;  // time_of_cycle() is exact in 64 bits up to here
+    uint64_t max_fast_ps_ = 0;      // cycle_at() likewise
 };
 
 // Picoseconds in an sc_time; the platform runs at the default 1 ps resolution (checked at

@@ -1,6 +1,7 @@
 #include "models/core/memory.h"
 
 #include <cstring>
+#include <new>
 #include <stdexcept>
 
 namespace dm642 {
@@ -11,7 +12,10 @@ Memory::Memory(sc_core::sc_module_name name, uint64_t size_bytes, const ClockDom
     if (size_bytes == 0) {
         throw std::invalid_argument(std::string(this->name()) + ": size must be positive");
     }
-    storage_.assign(size_bytes, 0);
+    storage_.reset(static_cast<uint8_t*>(std::calloc(size_bytes, 1)));
+    if (!storage_)
+        throw std::bad_alloc();
+    size_ = size_bytes;
     in.register_b_transport(this, &Memory::transport);
     in.register_transport_dbg(this, &Memory::transport_dbg);
     in.register_get_direct_mem_ptr(this, &Memory::get_direct_mem_ptr);
@@ -25,16 +29,16 @@ uint64_t Memory::access_cycles(bool is_read, uint64_t bytes) const {
 }
 
 bool Memory::read(uint64_t offset, void* dst, uint64_t bytes) const {
-    if (offset > storage_.size() || bytes > storage_.size() - offset)
+    if (offset > size_ || bytes > size_ - offset)
         return false;
-    std::memcpy(dst, storage_.data() + offset, bytes);
+    std::memcpy(dst, storage_.get() + offset, bytes);
     return true;
 }
 
 bool Memory::write(uint64_t offset, const void* src, uint64_t bytes) {
-    if (offset > storage_.size() || bytes > storage_.size() - offset)
+    if (offset > size_ || bytes > size_ - offset)
         return false;
-    std::memcpy(storage_.data() + offset, src, bytes);
+    std::memcpy(storage_.get() + offset, src, bytes);
     return true;
 }
 
@@ -42,7 +46,7 @@ bool Memory::execute(tlm::tlm_generic_payload& tx) {
     const uint64_t offset = tx.get_address();
     const uint64_t length = tx.get_data_length();
     const tlm::tlm_command cmd = tx.get_command();
-    if (offset >= storage_.size() || length > storage_.size() - offset) {
+    if (offset >= size_ || length > size_ - offset) {
         ++stats_.errors;
         tx.set_response_status(tlm::TLM_ADDRESS_ERROR_RESPONSE);
         return false;
@@ -63,7 +67,7 @@ bool Memory::execute(tlm::tlm_generic_payload& tx) {
         tx.set_response_status(tlm::TLM_BURST_ERROR_RESPONSE);
         return false;
     }
-    uint8_t* mem = storage_.data() + offset;
+    uint8_t* mem = storage_.get() + offset;
     uint8_t* buf = tx.get_data_ptr();
     const uint8_t* be = tx.get_byte_enable_ptr();
     const unsigned be_len = tx.get_byte_enable_length();
@@ -116,11 +120,11 @@ unsigned int Memory::transport_dbg(tlm::tlm_generic_payload& tx) {
 }
 
 bool Memory::get_direct_mem_ptr(tlm::tlm_generic_payload& tx, tlm::tlm_dmi& dmi) {
-    if (tx.get_address() >= storage_.size())
+    if (tx.get_address() >= size_)
         return false;
-    dmi.set_dmi_ptr(storage_.data());
+    dmi.set_dmi_ptr(storage_.get());
     dmi.set_start_address(0);
-    dmi.set_end_address(storage_.size() - 1);
+    dmi.set_end_address(size_ - 1);
     dmi.allow_read_write();
     // DMI users charge time themselves; the per-access latency is what they should add.
     dmi.set_read_latency(clock_.duration(timing_.read_latency_cycles));

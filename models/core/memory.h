@@ -9,7 +9,8 @@
 #include <tlm>
 
 #include <cstdint>
-#include <vector>
+#include <cstdlib>
+#include <memory>
 
 #include "models/core/clock.h"
 
@@ -41,9 +42,9 @@ public:
     Memory(sc_core::sc_module_name name, uint64_t size_bytes, const ClockDomain& clock,
            MemoryTiming timing = {});
 
-    uint64_t size() const { return storage_.size(); }
-    uint8_t* data() { return storage_.data(); }
-    const uint8_t* data() const { return storage_.data(); }
+    uint64_t size() const { return size_; }
+    uint8_t* data() { return storage_.get(); }
+    const uint8_t* data() const { return storage_.get(); }
     const MemoryTiming& timing() const { return timing_; }
     const MemoryStats& stats() const { return stats_; }
     const ClockDomain& clock() const { return clock_; }
@@ -65,7 +66,13 @@ public:
     bool execute(tlm::tlm_generic_payload& tx);
 
 private:
-    std::vector<uint8_t> storage_;
+    struct FreeBytes {
+        void operator()(uint8_t* p) const { std::free(p); }
+    };
+    // calloc'ed: large blocks come from the OS already zero, so the 32 MiB SDRAM costs
+    // neither a memset nor a page fault per page until the run touches it (flat memory).
+    std::unique_ptr<uint8_t[], FreeBytes> storage_;
+    uint64_t size_ = 0;
     const ClockDomain& clock_;
     MemoryTiming timing_;
     MemoryStats stats_;

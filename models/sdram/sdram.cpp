@@ -58,6 +58,26 @@ Sdram::Sdram(SdramGeometry geometry, SdramTiming timing)
         throw std::invalid_argument("sdram: refresh period must be positive");
     }
     open_row_.assign(geometry_.banks, 0);
+    update_shifts();
+}
+
+namespace {
+
+int log2_exact(uint64_t v) {
+    if (v == 0 || (v & (v - 1)) != 0)
+        return -1;
+    int s = 0;
+    while ((uint64_t{1} << s) != v)
+        ++s;
+    return s;
+}
+
+}  // namespace
+
+void Sdram::update_shifts() {
+    bus_shift_ = log2_exact(geometry_.bus_bytes);
+    row_shift_ = log2_exact(geometry_.row_bytes());
+    bank_shift_ = log2_exact(geometry_.banks);
 }
 
 void Sdram::set_timing(const SdramTiming& timing) {
@@ -78,16 +98,22 @@ void Sdram::set_geometry(uint32_t banks, uint32_t row_bits, uint32_t col_bits) {
     geometry_.row_bits = row_bits;
     geometry_.col_bits = col_bits;
     open_row_.assign(banks, 0);
+    update_shifts();
 }
 
 SdramAddress Sdram::decode(uint64_t offset) const {
-    const uint64_t word = offset / geometry_.bus_bytes;
+    const uint64_t word = words_of(offset);
     SdramAddress a;
     a.col = static_cast<uint32_t>(word & ((uint64_t{1} << geometry_.col_bits) - 1));
     const uint64_t above = word >> geometry_.col_bits;
-    a.bank = static_cast<uint32_t>(above % geometry_.banks);
-    a.row = static_cast<uint32_t>((above / geometry_.banks) &
-                                  ((uint64_t{1} << geometry_.row_bits) - 1));
+    const uint64_t row_mask = (uint64_t{1} << geometry_.row_bits) - 1;
+    if (bank_shift_ >= 0) {
+        a.bank = static_cast<uint32_t>(above & (geometry_.banks - 1));
+        a.row = static_cast<uint32_t>((above >> bank_shift_) & row_mask);
+    } else {
+        a.bank = static_cast<uint32_t>(above % geometry_.banks);
+        a.row = static_cast<uint32_t>((above / geometry_.banks) & row_mask);
+    }
     return a;
 }
 
@@ -140,7 +166,7 @@ uint64_t Sdram::burst_cycles(uint64_t offset, uint64_t bytes, bool is_read) cons
     uint64_t pos = offset;
     const uint64_t end = offset + bytes;
     while (pos < end) {
-        const uint64_t seg_end = std::min(end, (pos / row_bytes + 1) * row_bytes);
+        const uint64_t seg_end = std::min(end, (row_index(pos) + 1) * row_bytes);
         const SdramAddress a = decode(pos);
         if (rows[a.bank] != a.row + 1) {
             cycles += (rows[a.bank] == 0 ? 0 : timing_.trp) + timing_.trcd;
@@ -148,7 +174,7 @@ uint64_t Sdram::burst_cycles(uint64_t offset, uint64_t bytes, bool is_read) cons
         }
         if (is_read)
             cycles += timing_.cas_latency;
-        cycles += (seg_end - 1) / geometry_.bus_bytes - pos / geometry_.bus_bytes + 1;
+        cycles += words_of(seg_end - 1) - words_of(pos) + 1;
         pos = seg_end;
     }
     return cycles;
@@ -170,7 +196,7 @@ SdramBurst Sdram::access(uint64_t earliest_cycle, uint64_t offset, uint64_t byte
     uint64_t pos = offset;
     const uint64_t end = offset + bytes;
     while (pos < end) {
-        const uint64_t seg_end = std::min(end, (pos / row_bytes + 1) * row_bytes);
+        const uint64_t seg_end = std::min(end, (row_index(pos) + 1) * row_bytes);
         const SdramAddress a = decode(pos);
         if (open_row_[a.bank] == a.row + 1) {
             ++b.row_hits;
@@ -184,7 +210,7 @@ SdramBurst Sdram::access(uint64_t earliest_cycle, uint64_t offset, uint64_t byte
         open_row_[a.bank] = a.row + 1;
         if (is_read)
             cycles += timing_.cas_latency;
-        const uint64_t beats = (seg_end - 1) / geometry_.bus_bytes - pos / geometry_.bus_bytes + 1;
+        const uint64_t beats = words_of(seg_end - 1) - words_of(pos) + 1;
         b.data_cycles += beats;
         cycles += beats;
         pos = seg_end;

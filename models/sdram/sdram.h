@@ -104,6 +104,16 @@ public:
 
 private:
     void refresh_until(uint64_t& start_cycle);
+    // Division by the bus width, the row size and the bank count: shifts when they are
+    // powers of two (every DM642 configuration), divisions otherwise. access() runs once per
+    // burst, so the divisions were a visible share of a run.
+    void update_shifts();
+    uint64_t words_of(uint64_t offset) const {
+        return bus_shift_ >= 0 ? offset >> bus_shift_ : offset / geometry_.bus_bytes;
+    }
+    uint64_t row_index(uint64_t offset) const {
+        return row_shift_ >= 0 ? offset >> row_shift_ : offset / geometry_.row_bytes();
+    }
 
     SdramGeometry geometry_;
     SdramTiming timing_;
@@ -112,6 +122,9 @@ private:
     uint64_t busy_until_ = 0;
     uint64_t next_refresh_cycle_;
     SdramStats stats_;
+    int bus_shift_ = -1;  // -1: not a power of two
+    int row_shift_ = -1;
+    int bank_shift_ = -1;
 };
 
 }  // namespace dm642

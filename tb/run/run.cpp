@@ -20,6 +20,7 @@
 #include "tb/run/fault_checks.h"
 #include "tb/run/figures.h"
 #include "tb/run/host_kernels.h"
+#include "tb/run/host_speed.h"
 #include "tb/run/raw_source.h"
 #include "tb/run/report.h"
 #include "tb/run/trace_recorder.h"
@@ -142,6 +143,9 @@ int run_scenario(const RunOptions& options) {
     FifoFillLog fill_log;
     fill_log.attach(board, Board::kCameras);
 
+    // CPU time and delta cycles of the simulation only (host.speed in report.json).
+    HostSpeedProbe speed;
+    speed.start();
     const double sim_ms =
         kFramePeriodMs * static_cast<double>(frames) + max_phase_ms + kTailMarginMs;
     sc_core::sc_start(sc_core::sc_time(sim_ms, sc_core::SC_MS));
@@ -159,6 +163,7 @@ int run_scenario(const RunOptions& options) {
             "dm642tb: warning: the ranging task still had work {:.0f} ms after the last frame\n",
             kTailMarginMs + kMaxExtraMs);
     progress("done:");
+    speed.stop();
     const double wall = wall_s();
 
     // --- Observations for the checkers
@@ -232,6 +237,10 @@ int run_scenario(const RunOptions& options) {
     totals.max_fifo_fill_bytes = max_fill;
     totals.cpu_load = board.cpu().load();
     totals.emif_utilization = board.emif().utilization();
+    // The native kernels on the first ranged pair, for the cost split per frame.
+    const std::optional<double> kernel_ms =
+        obs.frames.empty() ? std::nullopt
+                           : native_kernel_cpu_ms(obs.frames.front(), fw_config.pipeline);
     HostStats host{wall, sc_core::sc_time_stamp().to_seconds(), peak_rss_mb(), nullptr};
     // Table 3's host column: the same kernels natively on the first ranged pair, after the
     // simulation so its wall time is not in host.wall_s.
@@ -246,6 +255,8 @@ int run_scenario(const RunOptions& options) {
     nlohmann::json report =
         make_report_json(obs, checks, totals, config.to_json(), scenario_to_json(scenario), host,
                          exit_code, scenario.expect.exit_code);
+    report["host"]["speed"] =
+        host_speed_json(speed, host.sim_s, static_cast<uint64_t>(obs.frames.size()), kernel_ms);
     report["faults"] = fault_report.json;
     const std::filesystem::path dir(out_dir);
     {

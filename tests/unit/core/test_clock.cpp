@@ -39,3 +39,36 @@ TEST(ClockDomain, ZeroFrequencyIsRejected) {
     EXPECT_THROW(dm642::mhz_to_hz(-1.0), std::invalid_argument);
     EXPECT_EQ(dm642::mhz_to_hz(133.0), 133'000'000u);
 }
+
+TEST(ClockDomain, SixtyFourBitPathAgreesWithTheExactFormula) {
+    // The conversions use a reduced fraction in 64 bits when the product fits; they must give
+    // exactly the 128-bit results, on both sides of the limit and for frequencies whose
+    // fraction does not reduce.
+    using u128 = unsigned __int128;
+    constexpr uint64_t kPs = 1'000'000'000'000ULL;
+    uint64_t state = 0x9E3779B97F4A7C15ull;
+    auto next = [&state]() {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        return state;
+    };
+    for (uint64_t f : {27'000'000ull, 133'000'000ull, 300'000'000ull, 600'000'000ull,
+                       133'333'333ull, 1ull, 999'999'937ull}) {
+        const ClockDomain clk("clk", f);
+        for (int i = 0; i < 20000; ++i) {
+            // Small, run-sized and huge magnitudes.
+            const uint64_t r = next();
+            const uint64_t c = i % 3 == 0 ? r % 1'000'000'000ull : (i % 3 == 1 ? r >> 20 : r >> 8);
+            const u128 want_ps = (static_cast<u128>(c) * kPs + f - 1) / f;
+            if (want_ps <= UINT64_MAX) {
+                ASSERT_EQ(dm642::to_ps(clk.time_of_cycle(c)), static_cast<uint64_t>(want_ps))
+                    << f << " " << c;
+            }
+            const uint64_t ps = i % 2 == 0 ? r % 100'000'000'000'000ull : r;
+            const u128 want_c = static_cast<u128>(ps) * f / kPs;
+            ASSERT_EQ(clk.cycle_at(dm642::from_ps(ps)), static_cast<uint64_t>(want_c))
+                << f << " " << ps;
+        }
+    }
+}
