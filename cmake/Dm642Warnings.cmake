@@ -8,6 +8,15 @@ if(DM642_SANITIZE)
     add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Fuzz builds (tb/scripts/fuzz.sh, clang only): every object gets libFuzzer's coverage
+# instrumentation and the sanitizers, so findings inside the parsers are seen; only the fuzz_*
+# executables link libFuzzer's main.
+if(DM642_FUZZ)
+    add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                        -fno-sanitize-recover=undefined)
+    add_link_options(-fsanitize=address,undefined)
+endif()
+
 # dm642_target(NAME) applies the project's compile policy to one of our own targets.
 function(dm642_target name)
     target_link_libraries(${name} PRIVATE dm642_warnings)

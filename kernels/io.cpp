@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "kernels/errors.h"
+#include "kernels/image_check.h"
 #include "kernels/pipeline.h"
 
 namespace dm642 {
@@ -51,6 +53,57 @@ void write_bytes_atomic(const std::string& path, const char* data, size_t size) 
     }
 }
 
+// The decoders report corrupt data on stderr (libpng's default error handler, libjpeg's
+// warnings, OpenCV's log) where it would become a second, unattributed line; while one image
+// decodes, fd 2 goes to a temporary file so its first line can join our one-line error.
+// Images are decoded before any simulation thread runs, so nothing else is writing then.
+class StderrCapture {
+public:
+    StderrCapture() {
+        std::fflush(stderr);
+        file_ = std::tmpfile();
+        saved_ = file_ != nullptr ? ::dup(2) : -1;
+        if (saved_ >= 0)
+            ::dup2(::fileno(file_), 2);
+    }
+    ~StderrCapture() {
+        restore();
+        if (file_ != nullptr)
+            std::fclose(file_);
+    }
+    StderrCapture(const StderrCapture&) = delete;
+    StderrCapture& operator=(const StderrCapture&) = delete;
+
+    std::string first_line() const {
+        if (file_ == nullptr || saved_ < 0)
+            return "";
+        std::fflush(stderr);
+        std::string text;
+        std::rewind(file_);
+        for (int c = std::fgetc(file_); c != EOF && text.size() < 200; c = std::fgetc(file_)) {
+            if (c == '\n') {
+                if (!text.empty())
+                    break;
+                continue;
+            }
+            text += static_cast<char>(c);
+        }
+        return text;
+    }
+
+private:
+    void restore() {
+        if (saved_ >= 0) {
+            std::fflush(stderr);
+            ::dup2(saved_, 2);
+            ::close(saved_);
+            saved_ = -1;
+        }
+    }
+    std::FILE* file_ = nullptr;
+    int saved_ = -1;
+};
+
 }  // namespace
 
 cv::Mat load_grey_image(const std::string& path, const std::string& role) {
@@ -66,15 +119,29 @@ cv::Mat load_grey_image(const std::string& path, const std::string& role) {
     std::ifstream probe(path, std::ios::binary);
     if (!probe)
         throw_input_error(path, role, "image file cannot be opened for reading");
+    const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(probe)),
+                                           std::istreambuf_iterator<char>());
     probe.close();
+    const std::string problem = image_container_problem(bytes.data(), bytes.size());
+    if (!problem.empty())
+        throw_input_error(path, role, problem);
     cv::Mat raw;
-    try {
-        raw = cv::imread(path, cv::IMREAD_UNCHANGED);
-    } catch (const cv::Exception&) {
-        throw_input_error(path, role, "cannot decode image");
+    std::string decoder_says;
+    {
+        const StderrCapture capture;
+        try {
+            raw = cv::imread(path, cv::IMREAD_UNCHANGED);
+        } catch (const cv::Exception&) {
+            raw = cv::Mat();
+        }
+        decoder_says = capture.first_line();
     }
     if (raw.empty()) {
-        throw_input_error(path, role, "cannot decode image (not a PNG/JPEG/PGM/... file?)");
+        throw_input_error(path, role,
+                          "cannot decode image (" +
+                              (decoder_says.empty() ? std::string("not a PNG/JPEG/PGM/... file?")
+                                                    : "decoder: " + decoder_says) +
+                              ")");
     }
     if (raw.depth() != CV_8U && raw.depth() != CV_16U) {
         throw_input_error(path, role,

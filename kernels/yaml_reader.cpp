@@ -60,9 +60,18 @@ void YamlReader::check_keys(const YAML::Node& map, const std::string& field,
         const std::string key = entry.first.Scalar();
         if (allowed.count(key) == 0) {
             std::string list;
-            for (const auto& a : allowed)
+            std::string best;
+            size_t best_distance = std::numeric_limits<size_t>::max();
+            for (const auto& a : allowed) {
                 list += (list.empty() ? "" : ", ") + a;
-            fail(entry.first, join(field, key), "unknown field (expected one of: " + list + ")");
+                const size_t d = edit_distance(key, a);
+                if (d < best_distance) {
+                    best_distance = d;
+                    best = a;
+                }
+            }
+            fail(entry.first, join(field, key),
+                 "unknown field; did you mean '" + best + "'? (expected one of: " + list + ")");
         }
     }
 }

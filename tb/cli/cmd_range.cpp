@@ -64,7 +64,9 @@ cv::Rect parse_roi(const std::string& text, cv::Size image) {
     }
     if (v[2] <= 0 || v[3] <= 0)
         throw_input_error("", "--roi", "width and height must be > 0");
-    if (v[0] < 0 || v[1] < 0 || v[0] + v[2] > image.width || v[1] + v[3] > image.height) {
+    // Compared as differences: x + w could overflow for values near LONG_MAX.
+    if (v[0] < 0 || v[1] < 0 || v[0] > image.width || v[1] > image.height ||
+        v[2] > image.width - v[0] || v[3] > image.height - v[1]) {
         throw_input_error("", "--roi",
                           "rectangle " + text + " is not inside the " +
                               std::to_string(image.width) + "x" + std::to_string(image.height) +

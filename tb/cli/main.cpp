@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "kernels/errors.h"
+#include "kernels/yaml_reader.h"
 #include "tb/cli/commands.h"
 
 // libsystemc's own main() references sc_main, so a binary that links the kernel must define
@@ -28,6 +29,22 @@ int main(int argc, char** argv) {
     } catch (const CLI::CallForVersion& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
+        // CLI11 words a misspelt subcommand as "A subcommand is required"; name it instead.
+        const std::string first = argc > 1 ? argv[1] : "";
+        if (!first.empty() && first[0] != '-' && app.get_subcommands().empty()) {
+            std::string best;
+            size_t best_distance = std::string::npos;
+            for (const Command& command : commands) {
+                const size_t d = dm642::YamlReader::edit_distance(first, command.app->get_name());
+                if (d < best_distance) {
+                    best_distance = d;
+                    best = command.app->get_name();
+                }
+            }
+            print_error("unknown subcommand '" + first + "'; did you mean '" + best +
+                        "'? (see dm642tb --help)");
+            return kExitBadInput;
+        }
         print_error(std::string(e.what()) + " (see dm642tb --help)");
         return kExitBadInput;
     }

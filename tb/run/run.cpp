@@ -20,7 +20,7 @@
 #include "tb/run/fault_checks.h"
 #include "tb/run/figures.h"
 #include "tb/run/host_kernels.h"
-#include "tb/run/host_speed.h"
+#include "tb/run/interrupt.h"
 #include "tb/run/raw_source.h"
 #include "tb/run/report.h"
 #include "tb/run/trace_recorder.h"
@@ -37,6 +37,11 @@ constexpr double kTailMarginMs = 150.0;
 // Beyond that, while the firmware still has a pair to finish: steps and their limit.
 constexpr double kExtraStepMs = 10.0;
 constexpr double kMaxExtraMs = 5000.0;
+// sc_start runs in slices of this much simulated time so that a SIGINT/SIGTERM is seen within
+// about one frame of wall time; slicing does not change what is simulated.
+constexpr double kSliceMs = 40.0;
+// Memory is sampled here and at the end (host.rss_mb): the soak check compares the two.
+constexpr size_t kRssSampleFrame = 100;
 
 const char* fifo_name(unsigned f) {
     static const char* names[] = {"Y", "Cb", "Cr"};
@@ -124,10 +129,24 @@ int run_scenario(const RunOptions& options) {
             "dm642tb: {} {}/{} frames ranged, {:.3f} s simulated, sim/wall {:.3f}, ETA {:.0f} s\n",
             what, obs.frames.size(), frames, sim, wall > 0 ? sim / wall : 0.0, eta_s);
     };
+    double rss_at_sample_mb = -1;
     RangingFirmware::Config fw_config = RangingFirmware::config_from(config);
     fw_config.keep_stage_frames = 1;  // Fig. 9, the GT comparison and the host re-run
+    // The capture plan rejects parameter combinations (vp.threshold_bytes against the field
+    // size, the ring against the PaRAM): those are bad input, not internal errors.
+    try {
+        CaptureLayout layout;
+        layout.ports = Board::kCameras;
+        layout.buffers = fw_config.ring_buffers;
+        layout.sdram_address = fw_config.sdram_address;
+        (void)plan_capture(config, layout);
+    } catch (const std::invalid_argument& e) {
+        throw InputError(scenario.path + ": platform/--set: " + e.what());
+    }
     RangingFirmware firmware(board, config, fw_config, geometry, [&](const FrameResult& r) {
         obs.frames.push_back(r);
+        if (obs.frames.size() == kRssSampleFrame)
+            rss_at_sample_mb = resident_mb();
         ++since_progress;
         const double sim = sc_core::sc_time_stamp().to_seconds();
         if (since_progress >= 5 || sim - last_progress_s >= 0.5) {
@@ -137,18 +156,31 @@ int run_scenario(const RunOptions& options) {
         }
     });
 
+    // A bad algo.* value (from the scenario or --set) would otherwise only surface inside the
+    // ranging task, as a SystemC process exception (exit 3) after the first capture.
+    {
+        const CaptureFifoPlan& y = firmware.plan().fifos.at(0);
+        try {
+            validate_pipeline_params(fw_config.pipeline, static_cast<int>(y.block_bytes),
+                                     static_cast<int>(y.events_per_field));
+        } catch (const InputError& e) {
+            throw InputError(scenario.path + ": platform/--set: " + e.what() + " (the capture is " +
+                             std::to_string(y.block_bytes) + "x" +
+                             std::to_string(y.events_per_field) + ")");
+        }
+    }
     // timeline.json and waves.vcd: listens to the board and the firmware from t = 0.
     TraceRecorder trace(board, firmware);
 
     FifoFillLog fill_log;
     fill_log.attach(board, Board::kCameras);
 
-    // CPU time and delta cycles of the simulation only (host.speed in report.json).
-    HostSpeedProbe speed;
-    speed.start();
     const double sim_ms =
         kFramePeriodMs * static_cast<double>(frames) + max_phase_ms + kTailMarginMs;
-    sc_core::sc_start(sc_core::sc_time(sim_ms, sc_core::SC_MS));
+    const InterruptGuard interrupt_guard;
+    for (double done_ms = 0; done_ms < sim_ms && InterruptGuard::signal_number() == 0;
+         done_ms += kSliceMs)
+        sc_core::sc_start(sc_core::sc_time(std::min(kSliceMs, sim_ms - done_ms), sc_core::SC_MS));
     // A slow ranging (an overloaded bus) can still be running, or a captured pair waiting:
     // every completed pair is either published or dropped once the task is done, so keep
     // going in short steps until it is, bounded so a stuck task cannot hang the run.
@@ -156,14 +188,16 @@ int run_scenario(const RunOptions& options) {
         const uint64_t pairs = std::min(firmware.fields_completed(0), firmware.fields_completed(1));
         return firmware.frames_published() + firmware.frames_dropped() < pairs;
     };
-    for (double extra_ms = 0; pending() && extra_ms < kMaxExtraMs; extra_ms += kExtraStepMs)
+    for (double extra_ms = 0;
+         InterruptGuard::signal_number() == 0 && pending() && extra_ms < kMaxExtraMs;
+         extra_ms += kExtraStepMs)
         sc_core::sc_start(sc_core::sc_time(kExtraStepMs, sc_core::SC_MS));
-    if (pending())
+    const std::string interrupted_by = InterruptGuard::signal_name();
+    if (interrupted_by.empty() && pending())
         std::cerr << fmt::format(
             "dm642tb: warning: the ranging task still had work {:.0f} ms after the last frame\n",
             kTailMarginMs + kMaxExtraMs);
     progress("done:");
-    speed.stop();
     const double wall = wall_s();
 
     // --- Observations for the checkers
@@ -218,6 +252,17 @@ int run_scenario(const RunOptions& options) {
     std::vector<CheckResult> checks = run_checks(obs);
     const FaultReport fault_report = check_faults(scenario, board);
     checks.push_back(fault_report.check);
+    if (!interrupted_by.empty()) {
+        // The run cannot claim a pass for frames it never simulated: exit 1 (a check failed),
+        // with the reports of everything that did finish.
+        CheckResult completion;
+        completion.name = "completion";
+        completion.pass = false;
+        completion.failures.push_back(fmt::format(
+            "completion: interrupted by {} at {:.3f} s simulated, {} of {} frames ranged",
+            interrupted_by, sc_core::sc_time_stamp().to_seconds(), obs.frames.size(), frames));
+        checks.push_back(completion);
+    }
     int exit_code = 0;
     for (const CheckResult& c : checks) {
         if (!c.pass) {
@@ -237,10 +282,6 @@ int run_scenario(const RunOptions& options) {
     totals.max_fifo_fill_bytes = max_fill;
     totals.cpu_load = board.cpu().load();
     totals.emif_utilization = board.emif().utilization();
-    // The native kernels on the first ranged pair, for the cost split per frame.
-    const std::optional<double> kernel_ms =
-        obs.frames.empty() ? std::nullopt
-                           : native_kernel_cpu_ms(obs.frames.front(), fw_config.pipeline);
     HostStats host{wall, sc_core::sc_time_stamp().to_seconds(), peak_rss_mb(), nullptr};
     // Table 3's host column: the same kernels natively on the first ranged pair, after the
     // simulation so its wall time is not in host.wall_s.
@@ -255,9 +296,14 @@ int run_scenario(const RunOptions& options) {
     nlohmann::json report =
         make_report_json(obs, checks, totals, config.to_json(), scenario_to_json(scenario), host,
                          exit_code, scenario.expect.exit_code);
-    report["host"]["speed"] =
-        host_speed_json(speed, host.sim_s, static_cast<uint64_t>(obs.frames.size()), kernel_ms);
     report["faults"] = fault_report.json;
+    report["verdict"]["interrupted"] = !interrupted_by.empty();
+    if (!interrupted_by.empty())
+        report["verdict"]["signal"] = interrupted_by;
+    report["host"]["rss_mb"] = {
+        {"after_frame_" + std::to_string(kRssSampleFrame),
+         rss_at_sample_mb >= 0 ? nlohmann::json(rss_at_sample_mb) : nlohmann::json()},
+        {"end", resident_mb()}};
     const std::filesystem::path dir(out_dir);
     {
         FigureInputs figure_inputs{out_dir, obs.budget_ms, fw_config.pipeline.max_disparity, 0};

@@ -242,6 +242,9 @@ int run_sweep(const SweepOptions& o) {
             }
             if (g_signals >= 2 && !killed) {
                 killed = true;
+                std::cerr << fmt::format(
+                    "dm642tb: sweep: stopping {} running points (they run again on resume)\n",
+                    running.size());
                 for (const auto& kv : running)
                     kill(kv.first, SIGTERM);
             }

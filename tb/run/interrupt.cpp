@@ -1,0 +1,66 @@
+#include "tb/run/interrupt.h"
+
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+
+namespace dm642 {
+
+namespace {
+
+volatile std::sig_atomic_t g_signal = 0;
+struct sigaction g_previous_int {};
+struct sigaction g_previous_term {};
+
+void on_run_stop_signal(int signo) {
+    g_signal = signo;
+}
+
+}  // namespace
+
+InterruptGuard::InterruptGuard() {
+    g_signal = 0;
+    struct sigaction action {};
+    action.sa_handler = on_run_stop_signal;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESETHAND;
+    sigaction(SIGINT, &action, &g_previous_int);
+    sigaction(SIGTERM, &action, &g_previous_term);
+}
+
+InterruptGuard::~InterruptGuard() {
+    sigaction(SIGINT, &g_previous_int, nullptr);
+    sigaction(SIGTERM, &g_previous_term, nullptr);
+}
+
+int InterruptGuard::signal_number() {
+    return g_signal;
+}
+
+const char* InterruptGuard::signal_name() {
+    switch (g_signal) {
+        case SIGINT:
+            return "SIGINT";
+        case SIGTERM:
+            return "SIGTERM";
+        default:
+            return "";
+    }
+}
+
+double resident_mb() {
+    std::FILE* f = std::fopen("/proc/self/statm", "r");
+    if (f == nullptr)
+        return 0;
+    unsigned long size = 0;
+    unsigned long resident = 0;
+    const int n = std::fscanf(f, "%lu %lu", &size, &resident);
+    std::fclose(f);
+    if (n != 2)
+        return 0;
+    return static_cast<double>(resident) * static_cast<double>(::sysconf(_SC_PAGESIZE)) /
+           (1024.0 * 1024.0);
+}
+
+}  // namespace dm642

@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets with clang-14 (separate build dir, -DDM642_FUZZ=ON) and fuzzes
+# each for a share of a total time budget. Usage: tb/scripts/fuzz.sh [TOTAL_SECONDS] [TARGET...]
+#   TOTAL_SECONDS  default 60 (CI); docs/reliability.md gives the longer run.
+#   TARGET         calibration_yaml middlebury_calib scenario traffic_csv bt656 (default: all)
+# The corpus grows in build/fuzz/corpus/<target> (seeded from tests/unit/fuzz/corpus/<target>);
+# a finding is written to build/fuzz/artifacts/<target>/ and the script exits 1. A finding
+# becomes a regression input: copy it to tests/unit/fuzz/regressions/<target>/, fix the code.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+total=${1:-60}
+shift || true
+targets=("$@")
+[ ${#targets[@]} -eq 0 ] && targets=(calibration_yaml middlebury_calib scenario traffic_csv bt656)
+build=${DM642_FUZZ_BUILD:-build/fuzz}
+command -v clang++-14 >/dev/null || { echo "fuzz: clang++-14 missing (tb/scripts/setup.sh)" >&2; exit 2; }
+
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+if [ ! -f "$build/CMakeCache.txt" ]; then
+    cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+        -DCMAKE_CXX_COMPILER=clang++-14 -DDM642_FUZZ=ON -DDM642_BUILD_BENCHMARKS=OFF \
+        "${launcher[@]}" >/dev/null
+fi
+ninja -C "$build" -j2 "${targets[@]/#/fuzz_}" >/dev/null
+
+per=$(( total / ${#targets[@]} ))
+[ "$per" -lt 1 ] && per=1
+status=0
+for t in "${targets[@]}"; do
+    corpus="$build/corpus/$t"
+    artifacts="$build/artifacts/$t"
+    mkdir -p "$corpus" "$artifacts"
+    cp -n tests/unit/fuzz/corpus/"$t"/* "$corpus"/ 2>/dev/null || true
+    # Regression inputs are replayed first: libFuzzer runs every file of every corpus dir.
+    seeds=("$corpus")
+    [ -d "tests/unit/fuzz/regressions/$t" ] && seeds+=("tests/unit/fuzz/regressions/$t")
+    log="$build/fuzz_$t.log"
+    # A slow input (> 10 s) is a finding too: the CLI must never hang. Leaks are findings.
+    if "$build/bin/fuzz_$t" -max_total_time="$per" -timeout=10 -rss_limit_mb=2048 \
+        -print_final_stats=1 -artifact_prefix="$artifacts/" "${seeds[@]}" >"$log" 2>&1; then
+        verdict=ok
+    else
+        verdict=FINDING
+        status=1
+    fi
+    runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
+    speed=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
+    cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*' || echo 0)
+    echo "fuzz $t: $verdict, ${per} s, $runs runs, $speed exec/s, coverage $cov (log $log)"
+    [ "$verdict" = ok ] || grep -m3 -E 'ERROR|SUMMARY|Test unit written' "$log" >&2 || true
+done
+exit $status

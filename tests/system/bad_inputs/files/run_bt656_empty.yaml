@@ -1,0 +1,3 @@
+name: bt656-empty
+frames:
+  bt656: {left: bt656_empty.yuv, right: bt656_empty.yuv}

@@ -1,0 +1,7 @@
+name: pwin
+frames:
+  pairs:
+    - {left: ../../../data/middlebury2001/tsukuba/imL.png, right: ../../../data/middlebury2001/tsukuba/imR.png}
+  repeat: 2
+platform:
+  algo: {window: 16}

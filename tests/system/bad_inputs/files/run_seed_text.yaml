@@ -1,0 +1,7 @@
+name: seed
+frames:
+  pairs:
+    - {left: ../../../data/middlebury2001/tsukuba/imL.png, right: ../../../data/middlebury2001/tsukuba/imR.png}
+  repeat: 2
+timing:
+  seed: minus one

@@ -1,0 +1,3 @@
+name: tab
+frames:
+	pairs: []

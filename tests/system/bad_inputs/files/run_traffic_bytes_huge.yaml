@@ -1,0 +1,6 @@
+name: traffic-bytes_huge
+frames:
+  pairs:
+    - {left: ../../../data/middlebury2001/tsukuba/imL.png, right: ../../../data/middlebury2001/tsukuba/imR.png}
+  repeat: 2
+traffic: {file: traffic_bytes_huge.csv}

@@ -1,0 +1,6 @@
+name: traffic-few_columns
+frames:
+  pairs:
+    - {left: ../../../data/middlebury2001/tsukuba/imL.png, right: ../../../data/middlebury2001/tsukuba/imR.png}
+  repeat: 2
+traffic: {file: traffic_few_columns.csv}

@@ -1,0 +1,5 @@
+name: trunc
+frames:
+  pairs:
+    - {left: truncated.png, right: ../../../data/middlebury2001/tsukuba/imR.png}
+  repeat: 2

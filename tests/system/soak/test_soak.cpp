@@ -1,0 +1,47 @@
+// Soak (ctest label "soak", not in the default test preset: it runs for minutes): 2,000 frames
+// of traces/default must finish with flat memory. report.json's host.rss_mb holds the resident
+// set after frame 100 and at the end; what may grow between them is the per-frame record the
+// reports are made of (frames[], timeline spans), bounded by kAllowedGrowthPerFrameKb.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "tests/support/cli_runner.h"
+
+namespace dm642 {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kFrames = 2000;
+// docs/reliability.md: the measured growth and where this bound comes from.
+constexpr double kAllowedGrowthPerFrameKb = SOAK_KB_PER_FRAME;
+
+TEST(Soak, TwoThousandFramesOfTheDefaultTraceKeepMemoryFlat) {
+    const fs::path out = dm642::testing::fresh_dir("soak2000");
+    const std::string scenario = std::string(DM642_SOURCE_DIR) + "/traces/default/scenario.yaml";
+    const dm642::testing::RunResult r = dm642::testing::run_dm642tb(
+        {"run", scenario, "--set", "run.frames=" + std::to_string(kFrames), "--out", out.string()},
+        "soak2000");
+    ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.err;
+    const nlohmann::json report =
+        nlohmann::json::parse(dm642::testing::slurp((out / "report.json").string()));
+    EXPECT_EQ(report["verdict"]["interrupted"], false);
+    const size_t frames = report["summary"]["frames"].get<size_t>();
+    EXPECT_GT(frames, 1000u) << "most of the 2000 pairs are ranged";
+    const nlohmann::json& rss = report["host"]["rss_mb"];
+    ASSERT_TRUE(rss["after_frame_100"].is_number()) << rss.dump();
+    const double early = rss["after_frame_100"].get<double>();
+    const double end = rss["end"].get<double>();
+    const double allowed = kAllowedGrowthPerFrameKb * static_cast<double>(frames - 100) / 1024.0;
+    EXPECT_LE(end - early, allowed) << "RSS after frame 100 " << early << " MB, at the end " << end
+                                    << " MB, peak " << report["host"]["peak_rss_mb"] << " MB";
+    std::cout << "soak: " << frames << " frames, RSS after frame 100 " << early << " MB, end "
+              << end << " MB, peak " << report["host"]["peak_rss_mb"] << " MB, wall "
+              << report["host"]["wall_s"] << " s\n";
+}
+
+}  // namespace
+}  // namespace dm642

@@ -1,0 +1,16 @@
+// libFuzzer target: the background-traffic CSV parser (time_us,bytes,read|write[,offset]).
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "kernels/errors.h"
+#include "tb/scenario/scenario.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+    const std::string text(reinterpret_cast<const char*>(data), size);
+    try {
+        (void)dm642::parse_traffic_csv(text, "traffic.csv");
+    } catch (const dm642::InputError&) {
+    }
+    return 0;
+}
