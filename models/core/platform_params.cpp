@@ -188,6 +188,14 @@ ParamSchema build_schema() {
               "ranging time budget per frame", "paper 4.2 Table 3 (about 39 ms)"));
     s.add(num("run.frames", T::kInt, "0", "frames", 0, 1000000,
               "frames to simulate; 0 = every frame of the scenario", "testbench switch"));
+    s.add(choice("run.trace", T::kBool, "true", "", {},
+                 "record and write timeline.json and waves.vcd (false: neither is recorded, "
+                 "and stale ones in --out are removed)",
+                 "testbench switch"));
+    s.add(num("run.timeline_fill_us", T::kDouble, "1000", "us", 0, 1e6,
+              "timeline.json FIFO counters: lowest and highest level per FIFO and window of "
+              "this length (0 = every EDMA read's peak and trough; waves.vcd always has them)",
+              "testbench switch: one DSP/BIOS CLK tick (sizes measured in docs/report-format.md)"));
     return s;
 }
 

@@ -170,7 +170,7 @@ int run_scenario(const RunOptions& options) {
         }
     }
     // timeline.json and waves.vcd: listens to the board and the firmware from t = 0.
-    TraceRecorder trace(board, firmware);
+    TraceRecorder trace(board, firmware, config);
 
     FifoFillLog fill_log;
     fill_log.attach(board, Board::kCameras);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <map>
 #include <set>
 
 namespace dm642 {
@@ -53,22 +54,27 @@ std::string metadata(const char* what, unsigned tid, const std::string& arg_key,
                        what, kPid, tid, arg_key, arg_value);
 }
 
-std::string complete(const std::string& name, const char* cat, unsigned tid, uint64_t begin_ps,
-                     uint64_t end_ps, const std::string& args) {
-    std::string e = fmt::format(R"({{"ph":"X","name":{},"cat":"{}","pid":{},"tid":{},"ts":{},)"
-                                R"("dur":{})",
-                                json_string(name), cat, kPid, tid, format_us(begin_ps),
-                                format_us(end_ps > begin_ps ? end_ps - begin_ps : 0));
+uint64_t round_ns(uint64_t ps) {
+    return (ps + 500) / 1000;
+}
+
+// Begin and end are rounded to the nanosecond separately, so spans that touch or nest in
+// picoseconds still touch or nest as printed.
+std::string complete(const std::string& name, unsigned tid, uint64_t begin_ps, uint64_t end_ps,
+                     const std::string& args) {
+    const uint64_t b = round_ns(begin_ps);
+    const uint64_t e_ns = std::max(b, round_ns(end_ps));
+    std::string e =
+        fmt::format(R"({{"ph":"X","name":{},"pid":{},"tid":{},"ts":{},"dur":{})", json_string(name),
+                    kPid, tid, format_us(b * 1000), format_us((e_ns - b) * 1000));
     if (!args.empty())
         e += ",\"args\":{" + args + "}";
     return e + "}";
 }
 
-std::string instant(const std::string& name, const char* cat, unsigned tid, uint64_t t_ps,
-                    const std::string& args) {
-    std::string e =
-        fmt::format(R"({{"ph":"i","s":"t","name":{},"cat":"{}","pid":{},"tid":{},"ts":{})",
-                    json_string(name), cat, kPid, tid, format_us(t_ps));
+std::string instant(const std::string& name, unsigned tid, uint64_t t_ps, const std::string& args) {
+    std::string e = fmt::format(R"({{"ph":"i","s":"t","name":{},"pid":{},"tid":{},"ts":{})",
+                                json_string(name), kPid, tid, format_us(t_ps));
     if (!args.empty())
         e += ",\"args\":{" + args + "}";
     return e + "}";
@@ -155,7 +161,39 @@ std::string fifo_label(const TraceData::Fifo& fifo) {
 }
 
 std::string format_us(uint64_t ps) {
-    return fmt::format("{}.{:06}", ps / 1'000'000, ps % 1'000'000);
+    const uint64_t ns = round_ns(ps);
+    return fmt::format("{}.{:03}", ns / 1000, ns % 1000);
+}
+
+std::vector<TraceData::FillSample> decimate_fills(const std::vector<TraceData::FillSample>& fills,
+                                                  size_t fifos, uint64_t window_ps) {
+    if (window_ps == 0)
+        return fills;
+    std::vector<std::vector<TraceData::FillSample>> per_fifo(fifos);
+    for (const auto& s : fills) {
+        if (s.fifo < fifos)
+            per_fifo[s.fifo].push_back(s);
+    }
+    std::vector<TraceData::FillSample> out;
+    for (auto& samples : per_fifo) {
+        std::stable_sort(samples.begin(), samples.end(),
+                         [](const auto& a, const auto& b) { return a.t_ps < b.t_ps; });
+        for (size_t i = 0; i < samples.size();) {
+            const uint64_t window = samples[i].t_ps / window_ps;
+            size_t lo = i, hi = i, j = i;
+            for (; j < samples.size() && samples[j].t_ps / window_ps == window; ++j) {
+                if (samples[j].level < samples[lo].level)
+                    lo = j;
+                if (samples[j].level > samples[hi].level)
+                    hi = j;
+            }
+            out.push_back(samples[std::min(lo, hi)]);
+            if (lo != hi)
+                out.push_back(samples[std::max(lo, hi)]);
+            i = j;
+        }
+    }
+    return out;
 }
 
 std::string make_timeline_json(const TraceData& data) {
@@ -180,11 +218,13 @@ std::string make_timeline_json(const TraceData& data) {
         thread(kOwnershipTid + cam, fmt::format("buffers owned, camera {}", cam));
     if (!data.irqs.empty())
         thread(kIrqTid, "interrupt events");
-    std::set<unsigned> channels;
+    std::map<unsigned, unsigned> channels;  // channel -> queue of its first TR
     for (const auto& t : data.transfers)
-        channels.insert(t.channel);
-    for (const unsigned ch : channels)
-        thread(kEdmaTid + ch, channel_track_name(ch, data.fifos));
+        channels.emplace(t.channel, t.queue);
+    for (const auto& [ch, queue] : channels) {
+        thread(kEdmaTid + ch, fmt::format("{}, {} queue", channel_track_name(ch, data.fifos),
+                                          queue < 4 ? kQueueNames[queue] : "?"));
+    }
 
     std::vector<Event> events;
     auto add = [&events](uint64_t t, std::string text) {
@@ -195,36 +235,31 @@ std::string make_timeline_json(const TraceData& data) {
         const std::string name = label.empty() && s.context < data.contexts.size()
                                      ? data.contexts[s.context].name
                                      : label;
-        add(s.begin_ps, complete(name, "cpu", kCpuTid + s.context, s.begin_ps, s.end_ps, ""));
+        add(s.begin_ps, complete(name, kCpuTid + s.context, s.begin_ps, s.end_ps, ""));
     }
     for (const auto& f : data.frames) {
-        add(f.begin_ps,
-            complete(
-                fmt::format("frame {}", f.index), "frame", kFramesTid, f.begin_ps, f.end_ps,
-                fmt::format(R"("ranging_ms":{:.6f},"features":{})", f.ranging_ms, f.features)));
+        add(f.begin_ps, complete(fmt::format("frame {}", f.index), kFramesTid, f.begin_ps, f.end_ps,
+                                 fmt::format(R"("ranging_ms":{:.6f},"features":{})", f.ranging_ms,
+                                             f.features)));
     }
     for (const auto& o : data.ownership) {
-        add(o.begin_ps, complete(fmt::format("slot {}", o.buffer), "buffer",
-                                 kOwnershipTid + o.camera, o.begin_ps, o.end_ps, ""));
+        add(o.begin_ps, complete(fmt::format("slot {}", o.buffer), kOwnershipTid + o.camera,
+                                 o.begin_ps, o.end_ps, ""));
     }
     for (const auto& r : data.races) {
-        add(r.t_ps, instant(fmt::format("race: ch{} wrote slot {}", r.channel, r.buffer), "race",
+        add(r.t_ps, instant(fmt::format("race: ch{} wrote slot {}", r.channel, r.buffer),
                             kOwnershipTid + r.camera, r.t_ps, ""));
     }
     for (const auto& e : data.irqs)
-        add(e.t_ps, instant(irq_event_name(e.event_id), "irq", kIrqTid, e.t_ps, ""));
+        add(e.t_ps, instant(irq_event_name(e.event_id), kIrqTid, e.t_ps, ""));
     for (const auto& t : data.transfers) {
         const char* name = t.error ? "TR error" : t.final ? "TR final" : "TR";
-        add(t.start_ps,
-            complete(
-                name, "edma", kEdmaTid + t.channel, t.start_ps, t.end_ps,
-                fmt::format(R"("bytes":{},"queue":"{}","wait_us":{})", t.bytes,
-                            t.queue < 4 ? kQueueNames[t.queue] : "?",
-                            format_us(t.start_ps > t.event_ps ? t.start_ps - t.event_ps : 0))));
+        // Tens of thousands per run: the name and the time only (the TR size is the capture
+        // plan's block size; an aborted TR says how far it got).
+        add(t.start_ps, complete(name, kEdmaTid + t.channel, t.start_ps, t.end_ps,
+                                 t.error ? fmt::format(R"("bytes":{})", t.bytes) : ""));
     }
-    for (const auto& s : data.fills) {
-        if (s.fifo >= data.fifos.size())
-            continue;
+    for (const auto& s : decimate_fills(data.fills, data.fifos.size(), data.fill_window_ps)) {
         add(s.t_ps,
             fmt::format(R"({{"ph":"C","name":{},"pid":{},"tid":0,"ts":{},"args":{{"bytes":{}}}}})",
                         json_string(fifo_label(data.fifos[s.fifo]) + " fill"), kPid,
@@ -242,8 +277,8 @@ std::string make_timeline_json(const TraceData& data) {
     std::string out = "{\"displayTimeUnit\":\"ns\",\n";
     out += fmt::format(
         R"("otherData":{{"generator":"dm642tb run","clock":"simulated time, us from t = 0",)"
-        R"("end_us":{},"fifo_capacity_bytes":{{{}}}}},)",
-        format_us(data.end_ps), capacities);
+        R"("end_us":{},"fill_window_us":{},"fifo_capacity_bytes":{{{}}}}},)",
+        format_us(data.end_ps), format_us(data.fill_window_ps), capacities);
     out += "\n\"traceEvents\":[\n";
     bool first = true;
     auto line = [&out, &first](const std::string& e) {

@@ -97,18 +97,27 @@ struct TraceData {
     std::vector<Ownership> ownership;
     std::vector<Race> races;
     uint64_t end_ps = 0;  // simulated time at the end of the run
+    // timeline.json keeps, per FIFO and window of this length, the lowest and the highest
+    // level (in time order); 0 = every sample. waves.vcd always has every sample.
+    uint64_t fill_window_ps = 0;
 };
 
 // Name of a system event id ("EDMA_INT", "TINT0", ...; "EVT<n>" for ids without one).
 std::string irq_event_name(unsigned event_id);
 // "VP0 Y", "VP1 Cb", ...
 std::string fifo_label(const TraceData::Fifo& fifo);
-// "12.345678": microseconds with six decimals, exact for whole picoseconds.
+// "12.346": microseconds with three decimals, rounded to the nanosecond (the resolution the
+// trace viewers import JSON timestamps at).
 std::string format_us(uint64_t ps);
+// Per FIFO, the lowest and the highest sample of each window of `window_ps` (in time order,
+// one sample when they coincide); every sample when window_ps is 0.
+std::vector<TraceData::FillSample> decimate_fills(const std::vector<TraceData::FillSample>& fills,
+                                                  size_t fifos, uint64_t window_ps);
 
 // The Chrome trace event JSON object (one event per line): process "DM642"; a thread per CPU
 // context (task and ISR spans, "X", named by activity), the frames and buffer ownership, the
-// interrupt edges ("i"), one thread per EDMA channel (a "X" per TR), a counter ("C") per FIFO.
+// interrupt edges ("i"), one thread per EDMA channel (a "X" per TR), a counter ("C") per FIFO
+// (decimated per fill_window_ps).
 std::string make_timeline_json(const TraceData& data);
 
 // A VCD file (timescale 1 ps): IRQ edges as `event` variables, the core's IFR, one running

@@ -3,12 +3,14 @@
 #include <systemc>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "kernels/io.h"
 #include "models/board/address_map.h"
 #include "models/board/board.h"
 #include "models/core/clock.h"
+#include "models/core/params.h"
 #include "tb/firmware/ranging_firmware.h"
 
 namespace dm642 {
@@ -33,8 +35,12 @@ const char* kind_name(ContextKind kind) {
 
 }  // namespace
 
-TraceRecorder::TraceRecorder(Board& board, const RangingFirmware& firmware)
-    : board_(board), firmware_(firmware) {
+TraceRecorder::TraceRecorder(Board& board, const RangingFirmware& firmware, const Config& config)
+    : board_(board), firmware_(firmware), enabled_(config.get_bool("run.trace")) {
+    if (!enabled_)
+        return;
+    data_.fill_window_ps =
+        static_cast<uint64_t>(std::llround(config.get_double("run.timeline_fill_us") * 1e6));
     channel_fifo_.fill(-1);
     port_fifo_.assign(Board::kVideoPorts, {-1, -1, -1});
     for (const CaptureFifoPlan& f : firmware.plan().fifos) {
@@ -139,7 +145,7 @@ void TraceRecorder::on_tr(const EdmaTrRecord& r) {
 }
 
 void TraceRecorder::finish(const std::vector<FrameResult>& frames) {
-    if (finished_)
+    if (finished_ || !enabled_)
         return;
     finished_ = true;
     board_.cpu().close_open_span();
@@ -158,6 +164,13 @@ void TraceRecorder::finish(const std::vector<FrameResult>& frames) {
 
 void TraceRecorder::write(const std::string& dir) const {
     const std::filesystem::path d(dir);
+    if (!enabled_) {
+        // Files of an earlier run in the same directory would pass for this run's.
+        std::error_code ec;
+        std::filesystem::remove(d / "timeline.json", ec);
+        std::filesystem::remove(d / "waves.vcd", ec);
+        return;
+    }
     write_text_atomic((d / "timeline.json").string(), make_timeline_json(data_));
     write_text_atomic((d / "waves.vcd").string(), make_waves_vcd(data_));
 }

@@ -25,6 +25,7 @@ class sc_time;
 namespace dm642 {
 
 class Board;
+class Config;
 class ExecContext;
 class RangingFirmware;
 struct EdmaTrRecord;
@@ -32,14 +33,17 @@ struct FrameResult;
 
 class TraceRecorder {
 public:
-    TraceRecorder(Board& board, const RangingFirmware& firmware);
+    // Reads run.trace (false: attaches nothing, writes nothing) and run.timeline_fill_us (the
+    // timeline's FIFO counter window).
+    TraceRecorder(Board& board, const RangingFirmware& firmware, const Config& config);
     TraceRecorder(const TraceRecorder&) = delete;
     TraceRecorder& operator=(const TraceRecorder&) = delete;
 
     // Call once after the last sc_start.
     void finish(const std::vector<FrameResult>& frames);
     const TraceData& data() const { return data_; }
-    // timeline.json and waves.vcd in `dir`, each through write_text_atomic.
+    // timeline.json and waves.vcd in `dir`, each through write_text_atomic; with run.trace
+    // false, removes those of an earlier run instead.
     void write(const std::string& dir) const;
 
 private:
@@ -61,6 +65,7 @@ private:
     std::array<int, 64> channel_fifo_{};         // EDMA channel -> index into data_.fifos, -1 none
     std::vector<std::array<int, 3>> port_fifo_;  // [port][component] -> fifo index, -1 none
     std::vector<Pending> pending_;               // per fifo: samples since its last TR
+    bool enabled_ = true;
     bool finished_ = false;
 };
 

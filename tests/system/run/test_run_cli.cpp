@@ -162,7 +162,9 @@ TEST(RunCli, TimelineAndWavesDescribeTheRun) {
             tid_of[e["args"]["name"].get<std::string>()] = e["tid"].get<int64_t>();
     }
     ASSERT_EQ(tid_of.count("CPU TSK ranging"), 1u);
+    ASSERT_EQ(tid_of.count("frames (ranging)"), 1u);
     const int64_t task = tid_of["CPU TSK ranging"];
+    const int64_t frames_tid = tid_of["frames (ranging)"];
     std::set<std::string> task_spans;
     std::vector<double> frame_ts;
     std::map<int64_t, size_t> trs;
@@ -171,9 +173,9 @@ TEST(RunCli, TimelineAndWavesDescribeTheRun) {
     for (const auto& e : timeline["traceEvents"]) {
         if (e["ph"] == "X" && e["tid"] == task)
             task_spans.insert(e["name"].get<std::string>());
-        if (e["ph"] == "X" && e["cat"] == "frame")
+        if (e["ph"] == "X" && e["tid"] == frames_tid)
             frame_ts.push_back(e["ts"].get<double>());
-        if (e["ph"] == "X" && e["cat"] == "edma")
+        if (e["ph"] == "X" && e["name"].get<std::string>().rfind("TR", 0) == 0)
             ++trs[e["tid"].get<int64_t>()];
         if (e["ph"] == "C") {
             ++counters[e["name"].get<std::string>()];
@@ -215,6 +217,18 @@ TEST(RunCli, TimelineAndWavesDescribeTheRun) {
     }
     EXPECT_EQ(static_cast<double>(vcd.last_time),
               std::round(timeline["otherData"]["end_us"].get<double>() * 1e6));
+}
+
+TEST(RunCli, TraceOffWritesNeitherFileAndRemovesAnEarlierRunsFiles) {
+    const fs::path out = fresh_dir("trace_off");
+    for (const char* name : {"timeline.json", "waves.vcd"})
+        std::ofstream(out / name) << "from an earlier run\n";
+    const RunResult r = run_dm642tb({"run", kDefaultScenario, "--set", "run.frames=1", "--set",
+                                     "run.trace=false", "--out", out.string()},
+                                    "trace_off");
+    ASSERT_TRUE(fs::exists(out / "report.json")) << r.err;
+    EXPECT_FALSE(fs::exists(out / "timeline.json"));
+    EXPECT_FALSE(fs::exists(out / "waves.vcd"));
 }
 
 }  // namespace

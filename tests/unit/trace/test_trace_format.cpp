@@ -63,11 +63,51 @@ std::vector<std::string> names_on(const nlohmann::json& events, int64_t tid, con
     return names;
 }
 
-TEST(TraceFormat, FormatUsIsExactToThePicosecond) {
-    EXPECT_EQ(format_us(0), "0.000000");
-    EXPECT_EQ(format_us(1), "0.000001");
-    EXPECT_EQ(format_us(999'999), "0.999999");
-    EXPECT_EQ(format_us(1'234'567'890'123), "1234567.890123");
+TEST(TraceFormat, FormatUsRoundsToTheNanosecond) {
+    EXPECT_EQ(format_us(0), "0.000");
+    EXPECT_EQ(format_us(499), "0.000");
+    EXPECT_EQ(format_us(500), "0.001");
+    EXPECT_EQ(format_us(999'499), "0.999");
+    EXPECT_EQ(format_us(999'500), "1.000");
+    EXPECT_EQ(format_us(1'234'567'890'123), "1234567.890");
+}
+
+// Spans that touch in picoseconds still touch once printed in nanoseconds, whatever the
+// rounding of each end.
+TEST(TraceFormat, RoundedSpansStillTouch) {
+    TraceData d = sample();
+    d.spans = {{2, 1, 1'000'400, 2'000'600}, {1, 0, 2'000'600, 2'500'499}};
+    const nlohmann::json j = nlohmann::json::parse(make_timeline_json(d));
+    std::vector<std::pair<double, double>> spans;
+    for (const auto& e : j["traceEvents"]) {
+        if (e["ph"] == "X" && e["tid"].get<int>() < 100)
+            spans.push_back({e["ts"].get<double>(), e["dur"].get<double>()});
+    }
+    ASSERT_EQ(spans.size(), 2u);
+    EXPECT_DOUBLE_EQ(spans[0].first, 1.0);
+    EXPECT_DOUBLE_EQ(spans[0].first + spans[0].second, spans[1].first);
+    EXPECT_DOUBLE_EQ(spans[1].first, 2.001);
+}
+
+TEST(TraceFormat, FillDecimationKeepsEachWindowsLowestAndHighest) {
+    const std::vector<TraceData::FillSample> fills = {
+        {0, 100, 10},  {0, 200, 50},  {0, 300, 5}, {0, 400, 20},  // window 0 (0..999 ps)
+        {1, 150, 7},                                              // another FIFO
+        {0, 1000, 30}, {0, 1100, 30},                             // window 1: flat
+        {0, 2500, 60}};                                           // window 2: one sample
+    const auto out = decimate_fills(fills, 2, 1000);
+    std::vector<std::pair<uint64_t, uint32_t>> fifo0;
+    size_t fifo1 = 0;
+    for (const auto& s : out) {
+        if (s.fifo == 0)
+            fifo0.push_back({s.t_ps, s.level});
+        else
+            ++fifo1;
+    }
+    EXPECT_EQ(fifo0, (std::vector<std::pair<uint64_t, uint32_t>>{
+                         {200, 50}, {300, 5}, {1000, 30}, {2500, 60}}));
+    EXPECT_EQ(fifo1, 1u);
+    EXPECT_EQ(decimate_fills(fills, 2, 0).size(), fills.size());
 }
 
 TEST(TraceFormat, TimelineIsAValidChromeTrace) {
@@ -104,19 +144,13 @@ TEST(TraceFormat, EdmaChannelsCountersAndFirmwareTracks) {
     const std::string text = make_timeline_json(sample());
     const nlohmann::json j = nlohmann::json::parse(text);
     const nlohmann::json& ev = j["traceEvents"];
-    const nlohmann::json* y = thread_named(ev, "EDMA ch16 (VP0 Y)");
+    const nlohmann::json* y = thread_named(ev, "EDMA ch16 (VP0 Y), urgent queue");
     ASSERT_NE(y, nullptr);
     EXPECT_EQ(names_on(ev, (*y)["tid"], "X"), (std::vector<std::string>{"TR", "TR final"}));
-    ASSERT_NE(thread_named(ev, "EDMA ch17 (VP0 Cb)"), nullptr);
-    for (const auto& e : ev) {
-        if (e["ph"] == "X" && e["cat"] == "edma" && e["ts"].get<double>() == 1.0) {
-            EXPECT_EQ(e["args"]["bytes"], 360);
-            EXPECT_EQ(e["args"]["queue"], "urgent");
-            EXPECT_DOUBLE_EQ(e["args"]["wait_us"].get<double>(), 0.1);
-        }
-    }
-    // Fixed formatting: six decimals of microseconds.
-    EXPECT_NE(text.find(R"("ts":1.000000,"dur":0.200000)"), std::string::npos);
+    ASSERT_NE(thread_named(ev, "EDMA ch17 (VP0 Cb), urgent queue"), nullptr);
+    // Fixed formatting: three decimals of microseconds.
+    EXPECT_NE(text.find(R"("name":"TR","pid":1,"tid":216,"ts":1.000,"dur":0.200})"),
+              std::string::npos);
     std::vector<int> y_levels;
     for (const auto& e : ev) {
         if (e["ph"] == "C" && e["name"] == "VP0 Y fill")
