@@ -24,6 +24,10 @@ dm642_add_system_test(system_range SOURCES range/test_range_cli.cpp LIBS dm642_k
 # run/: `dm642tb run` on the default trace (4 frames): exit code vs checks, report keys, frames.csv,
 # byte-identical repeat outside "host", bad --set and missing scenario (exit 2).
 dm642_add_system_test(system_run SOURCES run/test_run_cli.cpp)
+# run/test_run_report.cpp: report.md's plots, Fig. 9 images, Table 2 (traces/simple) and Table 3,
+# the disparity accuracy, byte-identical figures across two runs, a run without gnuplot.
+dm642_add_system_test(system_run_report SOURCES run/test_run_report.cpp
+    LIBS dm642_kernels fmt::fmt TIMEOUT 300)
 # run/test_run_faults.cpp: every fault type injected (exit 1, FAIL lines with component and
 # time, report.json faults) and traces/bt656 raw captures ranging as their source pictures.
 dm642_add_system_test(system_run_faults SOURCES run/test_run_faults.cpp TIMEOUT 300)
