@@ -232,6 +232,8 @@ FaultReport check_faults(const Scenario& scenario, Board& board) {
                         } else {
                             j["bytes"] = f.bytes;
                             injected["urgent_traffic_bytes"] = in.traffic_bytes;
+                            injected["copies_issued"] = in.copies_issued;
+                            injected["copies_lost"] = in.copies_lost;
                         }
                     }
                     injected["capture_trs_in_window"] = in.capture_trs;
