@@ -10,6 +10,8 @@ packages=(
     gnuplot-nox clang-14 libclang-rt-14-dev clang-format
     # compare: jq strips the host section in update-baselines.sh; libxml2 reads JUnit back in tests
     jq libxml2-dev
+    # run: gtkwave views waves.vcd; its vcd2fst/fst2vcd read it back in tests/system/run
+    gtkwave
 )
 
 missing=()

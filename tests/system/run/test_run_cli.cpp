@@ -219,6 +219,46 @@ TEST(RunCli, TimelineAndWavesDescribeTheRun) {
               std::round(timeline["otherData"]["end_us"].get<double>() * 1e6));
 }
 
+// GTKWave's own reader: vcd2fst parses waves.vcd, fst2vcd writes it back; the times and every
+// variable's final value must survive. Skipped where gtkwave is not installed.
+TEST(RunCli, WavesReadBackThroughGtkwavesConverter) {
+    if (std::system("command -v vcd2fst >/dev/null 2>&1 && command -v fst2vcd >/dev/null 2>&1") !=
+        0)
+        GTEST_SKIP() << "vcd2fst / fst2vcd (Debian package gtkwave) not installed";
+    const fs::path out = fresh_dir("trace_gtkwave");
+    const RunResult r = run_dm642tb(
+        {"run", kDefaultScenario, "--set", "run.frames=1", "--out", out.string()}, "trace_gtkwave");
+    ASSERT_TRUE(fs::exists(out / "waves.vcd")) << r.err;
+    const std::string vcd = (out / "waves.vcd").string();
+    const std::string fst = (out / "waves.fst").string();
+    const std::string back = (out / "back.vcd").string();
+    ASSERT_EQ(std::system(("vcd2fst " + dm642::testing::shell_quote(vcd) + " " +
+                           dm642::testing::shell_quote(fst) + " >/dev/null 2>&1")
+                              .c_str()),
+              0);
+    ASSERT_EQ(std::system(("fst2vcd " + dm642::testing::shell_quote(fst) + " >" +
+                           dm642::testing::shell_quote(back) + " 2>/dev/null")
+                              .c_str()),
+              0);
+    const dm642::testing::VcdSummary ours = dm642::testing::check_vcd(slurp(vcd));
+    const dm642::testing::VcdSummary theirs = dm642::testing::check_vcd(slurp(back));
+    ASSERT_TRUE(ours.errors.empty());
+    for (const std::string& e : theirs.errors)
+        ADD_FAILURE() << e;
+    EXPECT_EQ(theirs.times, ours.times);
+    EXPECT_EQ(theirs.last_time, ours.last_time);
+    auto by_name = [](const dm642::testing::VcdSummary& v) {
+        std::map<std::string, std::string> m;
+        for (const auto& [id, name] : v.names) {
+            std::string value = v.last.count(id) ? v.last.at(id) : "";
+            value.erase(0, std::min(value.find_first_not_of('0'), value.size() - 1));
+            m[name] = value;
+        }
+        return m;
+    };
+    EXPECT_EQ(by_name(theirs), by_name(ours));
+}
+
 TEST(RunCli, TraceOffWritesNeitherFileAndRemovesAnEarlierRunsFiles) {
     const fs::path out = fresh_dir("trace_off");
     for (const char* name : {"timeline.json", "waves.vcd"})
