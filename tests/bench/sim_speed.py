@@ -18,6 +18,7 @@ Usage: tests/bench/sim_speed.py [--bin build/release/bin/dm642tb]
 import argparse
 import json
 import os
+import re
 import resource
 import statistics
 import subprocess
@@ -25,6 +26,23 @@ import sys
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def scenario_for(scenario, frames, tmp_paths):
+    """A copy of the scenario whose sequence is `frames` long (frames.repeat), beside the
+    original so its relative paths still resolve; run.frames alone may be capped at the
+    scenario's own length. Removed at the end of the benchmark."""
+    with open(scenario) as f:
+        text = f.read()
+    if not re.search(r"^\s*repeat:\s*\d+", text, re.M):
+        return scenario
+    text = re.sub(r"^(\s*repeat:\s*)\d+", lambda m: f"{m.group(1)}{frames}", text, count=1,
+                  flags=re.M)
+    path = os.path.join(os.path.dirname(scenario), f".sim_speed_{frames}_{os.getpid()}.yaml")
+    with open(path, "w") as f:
+        f.write(text)
+    tmp_paths.append(path)
+    return path
 
 
 def run_once(binary, scenario, frames, out_dir):
@@ -73,12 +91,18 @@ def main():
     args = ap.parse_args()
     counts = [int(x) for x in args.frames.split(",")]
     results = {}
-    with tempfile.TemporaryDirectory(prefix="sim_speed.") as tmp:
-        # Interleave the sizes so a change in machine load hits all of them alike.
-        for rep in range(args.reps):
-            for n in counts:
-                row = run_once(args.bin, args.scenario, n, os.path.join(tmp, f"{n}_{rep}"))
-                results.setdefault(n, []).append(row)
+    tmp_paths = []
+    try:
+        scenarios = {n: scenario_for(args.scenario, n, tmp_paths) for n in counts}
+        with tempfile.TemporaryDirectory(prefix="sim_speed.") as tmp:
+            # Interleave the sizes so a change in machine load hits all of them alike.
+            for rep in range(args.reps):
+                for n in counts:
+                    row = run_once(args.bin, scenarios[n], n, os.path.join(tmp, f"{n}_{rep}"))
+                    results.setdefault(n, []).append(row)
+    finally:
+        for path in tmp_paths:
+            os.remove(path)
     print(f"binary {args.bin}, scenario {os.path.relpath(args.scenario, ROOT)}, "
           f"{args.reps} repetitions, medians")
     print("frames ranged sim_s  cpu_s  sim/cpu sim/wall delta/s  kernel_ms platform_ms "

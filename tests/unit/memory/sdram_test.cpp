@@ -32,6 +32,30 @@ TEST(Sdram, DecodePutsColumnsLowThenBankThenRow) {
     EXPECT_EQ(a.row, 7u);
 }
 
+TEST(Sdram, DecodeAndBeatsWithoutPowersOfTwo) {
+    // Three banks and a 6-byte bus take the division path; every DM642 configuration takes the
+    // shift path. Both must follow the same formula.
+    SdramGeometry g;
+    g.banks = 3;
+    g.bus_bytes = 6;
+    SdramTiming t;
+    t.refresh_enabled = false;
+    Sdram s(g, t);
+    for (uint64_t offset : {0ull, 5ull, 6ull, 1535ull, 1536ull, 6000ull, 123457ull, 9999991ull}) {
+        const uint64_t word = offset / 6;
+        const uint64_t above = word >> g.col_bits;
+        const SdramAddress a = s.decode(offset);
+        EXPECT_EQ(a.col, word & 0xFFu) << offset;
+        EXPECT_EQ(a.bank, above % 3) << offset;
+        EXPECT_EQ(a.row, (above / 3) & 0xFFFu) << offset;
+    }
+    // A burst crossing the 1536-byte row: two segments, beats counted per bus word touched.
+    const SdramBurst b = s.access(0, 1530, 12, true);
+    EXPECT_EQ(b.row_idle, 2u);
+    EXPECT_EQ(b.data_cycles, 1u + 1u);
+    EXPECT_EQ(b.end_cycle, 2 * (t.trcd + t.cas_latency) + 2u);
+}
+
 TEST(Sdram, RowIdleHitAndConflictCosts) {
     Sdram s = make_sdram(false);
     // idle bank: tRCD 2 + CL 3 + 128/8 = 21
