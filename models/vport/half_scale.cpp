@@ -38,10 +38,10 @@ void half_scale_line(const uint8_t* in, size_t n_in, uint8_t* out) {
     while (interior_end < n_out && 2 * interior_end + 2 <= last)
         ++interior_end;
     for (; j < interior_end; ++j) {
-        const int c = 2 * static_cast<int>(j);
-        const int sum = 64 + kHalfScaleTaps[0] * in[c - 2] + kHalfScaleTaps[1] * in[c - 1] +
-                        kHalfScaleTaps[2] * in[c] + kHalfScaleTaps[3] * in[c + 1] +
-                        kHalfScaleTaps[4] * in[c + 2];
+        const uint8_t* p = in + 2 * j - 2;
+        const int sum = 64 + kHalfScaleTaps[0] * p[0] + kHalfScaleTaps[1] * p[1] +
+                        kHalfScaleTaps[2] * p[2] + kHalfScaleTaps[3] * p[3] +
+                        kHalfScaleTaps[4] * p[4];
         const int v = (sum < 0 ? 0 : sum) >> 7;
         out[j] = static_cast<uint8_t>(v > 255 ? 255 : v);
     }
