@@ -80,6 +80,16 @@ TraceRecorder::TraceRecorder(Board& board, const RangingFirmware& firmware, cons
     }
 }
 
+void TraceRecorder::sync_contexts() {
+    // Numbered in the core's creation order (not in order of first span), so track ids do not
+    // depend on timing; contexts are only ever appended, so earlier indices stay valid.
+    const auto& all = board_.cpu().contexts();
+    for (size_t i = data_.contexts.size(); i < all.size(); ++i) {
+        data_.contexts.push_back({all[i]->name(), kind_name(all[i]->kind()), all[i]->priority()});
+        context_index_.emplace(all[i].get(), static_cast<uint32_t>(i));
+    }
+}
+
 uint32_t TraceRecorder::label_index(const std::string& label) {
     const auto it = label_index_.find(label);
     if (it != label_index_.end())
@@ -94,16 +104,7 @@ void TraceRecorder::on_span(const ExecContext& ctx, const sc_core::sc_time& begi
                             const sc_core::sc_time& end) {
     auto it = context_index_.find(&ctx);
     if (it == context_index_.end()) {
-        // Contexts are all created before sc_start; numbering them in the core's creation
-        // order (not in order of first span) keeps track ids independent of timing.
-        const auto& all = board_.cpu().contexts();
-        data_.contexts.clear();
-        context_index_.clear();
-        for (size_t i = 0; i < all.size(); ++i) {
-            data_.contexts.push_back(
-                {all[i]->name(), kind_name(all[i]->kind()), all[i]->priority()});
-            context_index_.emplace(all[i].get(), static_cast<uint32_t>(i));
-        }
+        sync_contexts();
         it = context_index_.find(&ctx);
         if (it == context_index_.end())
             return;
@@ -149,6 +150,7 @@ void TraceRecorder::finish(const std::vector<FrameResult>& frames) {
         return;
     finished_ = true;
     board_.cpu().close_open_span();
+    sync_contexts();  // a context that never ran still gets its track and running flag
     for (size_t f = 0; f < pending_.size(); ++f)
         flush_fill(f, false);
     data_.end_ps = now_ps();

@@ -56,6 +56,7 @@ private:
     void on_fill(unsigned port, unsigned component, const sc_core::sc_time& t, uint32_t level);
     void flush_fill(size_t fifo, bool coalesce);
     uint32_t label_index(const std::string& label);
+    void sync_contexts();
 
     Board& board_;
     const RangingFirmware& firmware_;
