@@ -1,7 +1,10 @@
 #include "kernels/pipeline.h"
 
 #include <chrono>
+#include <mutex>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "kernels/errors.h"
 #include "kernels/features.h"
@@ -49,6 +52,76 @@ struct FrameScratch {
 FrameScratch& frame_scratch() {
     thread_local FrameScratch scratch;
     return scratch;
+}
+
+// The maps a PipelineResult hands to the caller are fresh per frame, and on the measuring VM
+// the first-touch page faults of ~1.5 MB of fresh heap per 384x288 frame were a visible share
+// of a call (docs/performance.md "Kernels"). This allocator keeps up to kKept freed buffers and
+// hands one out again for the same byte size; otherwise it is OpenCV's standard allocator
+// (cv::fastMalloc). It is never destroyed: maps the caller keeps still return their buffers
+// to it, whenever they die.
+class KeptBufferAllocator final : public cv::MatAllocator {
+public:
+    cv::UMatData* allocate(int dims, const int* sizes, int type, void* data0, size_t* step,
+                           cv::AccessFlag flags, cv::UMatUsageFlags usage) const override {
+        if (data0 != nullptr)  // caller-owned memory: nothing to keep
+            return cv::Mat::getStdAllocator()->allocate(dims, sizes, type, data0, step, flags,
+                                                        usage);
+        size_t total = CV_ELEM_SIZE(type);
+        for (int i = dims - 1; i >= 0; --i) {
+            if (step != nullptr)
+                step[i] = total;
+            total *= static_cast<size_t>(sizes[i]);
+        }
+        auto* u = new cv::UMatData(this);
+        u->data = u->origdata = take(total);
+        u->size = total;
+        return u;
+    }
+    bool allocate(cv::UMatData* u, cv::AccessFlag, cv::UMatUsageFlags) const override {
+        return u != nullptr;
+    }
+    void deallocate(cv::UMatData* u) const override {
+        if (u == nullptr)
+            return;
+        if (!(u->flags & cv::UMatData::USER_ALLOCATED))
+            give(u->origdata, u->size);
+        delete u;
+    }
+
+private:
+    static constexpr size_t kKept = 16;  // > the five maps of a result, with room for a few
+    uchar* take(size_t bytes) const {
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            for (size_t i = 0; i < kept_.size(); ++i) {
+                if (kept_[i].second == bytes) {
+                    uchar* p = kept_[i].first;
+                    kept_[i] = kept_.back();
+                    kept_.pop_back();
+                    return p;
+                }
+            }
+        }
+        return static_cast<uchar*>(cv::fastMalloc(bytes));
+    }
+    void give(uchar* p, size_t bytes) const {
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            if (kept_.size() < kKept) {
+                kept_.emplace_back(p, bytes);
+                return;
+            }
+        }
+        cv::fastFree(p);
+    }
+    mutable std::mutex mutex_;
+    mutable std::vector<std::pair<uchar*, size_t>> kept_;
+};
+
+cv::MatAllocator* result_allocator() {
+    static cv::MatAllocator* const allocator = new KeptBufferAllocator();  // never freed
+    return allocator;
 }
 
 }  // namespace
@@ -153,6 +226,9 @@ PipelineResult run_pipeline(const cv::Mat& left, const cv::Mat& right,
     validate_pipeline_params(params, left.cols, left.rows);
 
     PipelineResult result;
+    for (cv::Mat* m : {&result.disparity, &result.raw_disparity, &result.after_confidence,
+                       &result.left_filtered, &result.feature_mask})
+        m->allocator = result_allocator();
     PipelineWorkload& work = result.workload;
     work.width = left.cols;
     work.height = left.rows;
@@ -203,7 +279,7 @@ PipelineResult run_pipeline(const cv::Mat& left, const cv::Mat& right,
     clock.lap("match");
 
     if (params.confidence_threshold < 0) {
-        result.after_confidence = result.raw_disparity.clone();
+        result.raw_disparity.copyTo(result.after_confidence);
         work.valid_after_confidence = left_stats.matches;
     } else {
         const ConfidenceStats conf =
@@ -215,7 +291,7 @@ PipelineResult run_pipeline(const cv::Mat& left, const cv::Mat& right,
     clock.lap("confidence");
 
     if (!lr) {
-        result.disparity = result.after_confidence.clone();
+        result.after_confidence.copyTo(result.disparity);
         work.valid_after_lr = work.valid_after_confidence;
         return result;
     }

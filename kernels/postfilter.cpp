@@ -82,7 +82,12 @@ ConfidenceStats confidence_filter(const cv::Mat& grey, const cv::Mat& disparity,
         throw_input_error("", "algo.confidence_threshold", "expected a threshold >= 0");
     }
     ConfidenceStats stats;
-    out = disparity.clone();
+    // A fresh buffer as clone() gives (no Mat sharing out's old buffer sees the change), but
+    // from out's allocator, which the pipeline points at its kept result buffers.
+    cv::Mat fresh;
+    fresh.allocator = out.allocator;
+    disparity.copyTo(fresh);
+    out = fresh;
     for (int ty = 0; ty < disparity.rows; ty += params.region) {
         for (int tx = 0; tx < disparity.cols; tx += params.region) {
             const cv::Rect tile(tx, ty, std::min(params.region, disparity.cols - tx),
