@@ -82,6 +82,14 @@ public:
                     owner_.injections_[i].applied = true;
                 }
             }
+            PortWatch& w = owner_.watch_[camera_];
+            if (!w.withheld_from) {
+                w.withheld_from = start;
+                w.withheld_frame = frame;
+                w.withheld_line = line;
+            }
+            w.withheld_to = start;
+            ++w.withheld;
             return;
         }
         VideoPort& port = *owner_.ports_[camera_];
@@ -417,24 +425,32 @@ void FaultInjector::filter_line(unsigned camera, uint64_t frame, int line,
                 }
             } else {
                 if (bit_frame_[i] != frame) {
-                    // `count` distinct positions in the frame slot, drawn once per frame.
+                    // `count` distinct positions in the frame slot, drawn once per frame as a
+                    // bit map: set `count` random bits, or, past half the slot, set all and
+                    // clear the rest, so drawing never takes more than ~1.4 tries per bit.
                     Stream rng(key_of(f.seed, camera, frame, 0));
-                    std::vector<uint64_t>& pos = bit_positions_[i];
-                    pos.clear();
+                    std::vector<uint64_t>& map = bit_positions_[i];
                     const uint64_t want = std::min<uint64_t>(f.count, kFrameBits);
-                    while (pos.size() < want) {
-                        while (pos.size() < want)
-                            pos.push_back(rng.next() % kFrameBits);
-                        std::sort(pos.begin(), pos.end());
-                        pos.erase(std::unique(pos.begin(), pos.end()), pos.end());
+                    const bool invert = want > kFrameBits / 2;
+                    map.assign(kFrameBits / 64, invert ? ~0ull : 0ull);
+                    for (uint64_t done = 0, todo = invert ? kFrameBits - want : want;
+                         done < todo;) {
+                        const uint64_t bit = rng.next() % kFrameBits;
+                        uint64_t& word = map[bit / 64];
+                        const uint64_t mask = 1ull << (bit % 64);
+                        if (((word & mask) != 0) == invert) {
+                            word ^= mask;
+                            ++done;
+                        }
                     }
                     bit_frame_[i] = frame;
                 }
                 const uint64_t first = static_cast<uint64_t>(line - 1) * bt656::kLineBytes * 8;
-                const std::vector<uint64_t>& pos = bit_positions_[i];
-                for (auto it = std::lower_bound(pos.begin(), pos.end(), first);
-                     it != pos.end() && *it < first + line_bits; ++it)
-                    flip(*it - first);
+                const std::vector<uint64_t>& map = bit_positions_[i];
+                for (uint64_t b = 0; b < line_bits && first + b < kFrameBits; ++b) {
+                    if ((map[(first + b) / 64] >> ((first + b) % 64)) & 1u)
+                        flip(b);
+                }
             }
             if (flipped > 0) {
                 inj.bits_flipped += flipped;
@@ -477,6 +493,8 @@ void FaultInjector::after_line(unsigned port, uint64_t frame, int line,
         add_incident(gap);
     }
     w.seen_line = true;
+    w.withheld_from.reset();
+    w.withheld = 0;
     w.last_start = start;
     w.last_frame = frame;
     w.last_line = line;
@@ -542,6 +560,26 @@ void FaultInjector::after_line(unsigned port, uint64_t frame, int line,
         add_incident(inc);
     }
     w.last_line_time = start;
+}
+
+void FaultInjector::finish() {
+    for (unsigned p = 0; p < kCameras; ++p) {
+        PortWatch& w = watch_[p];
+        if (!w.withheld_from)
+            continue;
+        VideoIncident gap;
+        gap.kind = VideoIncident::Kind::kInputSilent;
+        gap.port = p;
+        gap.start = *w.withheld_from;
+        gap.end = w.withheld_to + line_period_;
+        gap.frame = w.withheld_frame;
+        gap.line = w.withheld_line;
+        gap.amount = w.withheld;
+        gap.resumed = false;
+        add_incident(gap);
+        w.withheld_from.reset();
+        w.withheld = 0;
+    }
 }
 
 void FaultInjector::on_tr(const EdmaTrRecord& tr) {

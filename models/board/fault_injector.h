@@ -100,6 +100,9 @@ struct VideoIncident {
     int line = 0;         // 1..625 (0 = n/a)
     uint64_t amount = 0;  // lines missing / field lines / bytes dropped / frames missing
     unsigned fifo = 0;    // kFifoOverrun: 0 Y, 1 Cb, 2 Cr
+    // kInputSilent: frame/line are where the input resumed; false = it never did (reported
+    // at the end of the run, frame/line of the first withheld line).
+    bool resumed = true;
 };
 
 const char* video_incident_name(VideoIncident::Kind kind);
@@ -123,6 +126,10 @@ public:
 
     // The receiver a port's EDMA event line binds to (forwards to the EDMA unless stalled).
     EventReceiver& event_gate(unsigned port);
+
+    // Reports input that is still silent at the end of the run (a sync loss with no line
+    // after it, which the per-line watch cannot see); call once after the simulation.
+    void finish();
 
     const std::vector<BoardFault>& faults() const { return faults_; }
     const std::vector<FaultInjection>& injections() const { return injections_; }
@@ -190,13 +197,19 @@ private:
         std::array<std::optional<size_t>, 3> open_overrun;  // index into incidents_
         sc_core::sc_time last_line_time = sc_core::SC_ZERO_TIME;
         uint64_t listed = 0;
+        // Lines the wire withheld since the last forwarded one: first start, last start.
+        std::optional<sc_core::sc_time> withheld_from;
+        sc_core::sc_time withheld_to = sc_core::SC_ZERO_TIME;
+        uint64_t withheld = 0;
+        uint64_t withheld_frame = 0;
+        int withheld_line = 0;
     };
     std::array<PortWatch, kPorts> watch_{};
     std::array<uint64_t, kPorts> corrected_{};
     std::vector<VideoIncident> incidents_;
     sc_core::sc_time line_period_;
     std::array<sc_core::sc_time, kCameras> silence_threshold_;
-    // Bit-error positions of the current frame per fault (count mode), sorted.
+    // Bit-error map of the current frame slot per fault (count mode), one bit per stream bit.
     std::vector<uint64_t> bit_frame_;
     std::vector<std::vector<uint64_t>> bit_positions_;
 };

@@ -50,8 +50,9 @@ std::string describe(const VideoIncident& i) {
         case Kind::kInputSilent:
             return fmt::format(
                 "camera {} lost sync {:.3f}..{:.3f} ms: VP{} got no BT.656 for {} lines "
-                "(resumed at frame {} line {})",
-                i.port, ms(i.start), ms(i.end), i.port, i.amount, i.frame, i.line);
+                "({} frame {} line {})",
+                i.port, ms(i.start), ms(i.end), i.port, i.amount,
+                i.resumed ? "resumed at" : "still silent at the end, from", i.frame, i.line);
         case Kind::kShortField:
         case Kind::kLongField:
             return fmt::format(
@@ -138,6 +139,7 @@ std::vector<BoardFault> board_faults(const Scenario& scenario) {
 
 FaultReport check_faults(const Scenario& scenario, Board& board) {
     FaultInjector& inj = board.faults();
+    inj.finish();
     const std::vector<VideoIncident>& incidents = inj.incidents();
     FaultReport r;
     r.check.name = "video_input";

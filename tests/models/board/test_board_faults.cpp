@@ -302,3 +302,18 @@ TEST(BoardFaults, DroppedFrameIsAMissingFrameOnItsPort) {
     EXPECT_TRUE(b.of(Kind::kInputSilent, 0).empty());
     EXPECT_EQ(b.failing(1), 0u);
 }
+
+TEST(BoardFaults, SyncLossUntilTheEndIsReportedWhenTheRunFinishes) {
+    Bench b;
+    BoardFault f = window(BoardFault::Kind::kCameraSyncLoss, 200, 100000);
+    f.camera = 0;
+    Board& board = b.run({f});
+    EXPECT_TRUE(b.of(Kind::kInputSilent, 0).empty());  // no line after it: not seen yet
+    board.faults().finish();
+    const auto gaps = b.of(Kind::kInputSilent, 0);
+    ASSERT_EQ(gaps.size(), 1u);
+    EXPECT_FALSE(gaps[0].resumed);
+    EXPECT_NEAR(ms(gaps[0].start), 200.0, 1728 / 27e3);
+    EXPECT_EQ(gaps[0].amount, board.faults().injections()[0].lines_suppressed);
+    EXPECT_GT(gaps[0].amount, 0u);
+}
