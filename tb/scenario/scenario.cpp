@@ -807,7 +807,9 @@ CameraTiming scenario_camera_timing(const Scenario& s, const Config& config, uns
     }
     t.dropped_frames = s.timing.camera[camera].dropped_frames;
     const uint64_t run_frames = static_cast<uint64_t>(config.get_int("run.frames"));
-    t.frames = run_frames > 0 ? std::min(run_frames, s.frames.count) : s.frames.count;
+    // run.frames > 0 is the run's length either way (report-format.md): a longer run cycles
+    // through the sequence, as the frame sources and the ground truth do (soak runs).
+    t.frames = run_frames > 0 ? run_frames : s.frames.count;
     return t;
 }
 

@@ -31,6 +31,24 @@ dm642_add_system_test(system_run_report SOURCES run/test_run_report.cpp
 # run/test_run_faults.cpp: every fault type injected (exit 1, FAIL lines with component and
 # time, report.json faults) and traces/bt656 raw captures ranging as their source pictures.
 dm642_add_system_test(system_run_faults SOURCES run/test_run_faults.cpp TIMEOUT 300)
+# bad_inputs/: the bad-input corpus through the CLI (run, range, calibrate, costmodel): each
+# case exits 2 with a one-line error naming the file and field, and writes nothing.
+dm642_add_system_test(system_bad_inputs SOURCES bad_inputs/test_bad_inputs.cpp)
+# signals/: SIGINT and SIGTERM during `dm642tb run`: complete reports marked interrupted, exit 1.
+dm642_add_system_test(system_signals SOURCES signals/test_signals.cpp)
+# soak/: 2,000 frames of traces/default with flat memory. Minutes long, so it carries the label
+# "soak", which the release and asan test presets exclude: `ctest --preset soak` runs it.
+add_executable(system_soak soak/test_soak.cpp)
+target_link_libraries(system_soak PRIVATE dm642_test_main)
+add_dependencies(system_soak dm642tb)
+# Per frame, the reports keep one frames[] entry and the timeline's spans and samples; the
+# allowance (KiB per frame) is below one captured 360x288 field, so a leaked image per frame
+# fails (docs/reliability.md).
+target_compile_definitions(system_soak PRIVATE DM642_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    DM642TB_BINARY="$<TARGET_FILE:dm642tb>" DM642_SYSTEM_OUT="${CMAKE_CURRENT_BINARY_DIR}/system_soak_out"
+    SOAK_KB_PER_FRAME=64)
+dm642_target(system_soak)
+gtest_discover_tests(system_soak DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 3600 LABELS soak)
 # sweep/: `dm642tb sweep` / `sweep-merge` on the default trace (2 frames, 2x2 grid): shards
 # merged equal the whole sweep, resume, interruption, bad arguments (exit 2).
 dm642_add_system_test(system_sweep SOURCES sweep/test_sweep_cli.cpp TIMEOUT 600)

@@ -29,6 +29,7 @@ foreach(i RANGE 0 ${last} 2)
     dm642_add_gtest(fuzz_replay_${name} SOURCES fuzz_replay.cpp ${source}
                     LIBS ${DM642_FUZZ_LIBS_${name}})
     target_compile_definitions(fuzz_replay_${name} PRIVATE DM642_FUZZ_TARGET="${name}"
+        DM642_FUZZ_SUITE=FuzzReplay_${name}
         DM642_FUZZ_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch_${name}")
     # tests/unit/video defines fuzz_bt656 itself.
     if(DM642_FUZZ AND NOT name STREQUAL "bt656")

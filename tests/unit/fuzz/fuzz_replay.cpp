@@ -31,7 +31,8 @@ std::vector<fs::path> inputs_under(const fs::path& dir) {
     return files;
 }
 
-TEST(FuzzReplay, EverySeedAndRegressionInputIsHandled) {
+// DM642_FUZZ_SUITE (FuzzReplay_<target>) keeps the five replay tests apart in ctest.
+TEST(DM642_FUZZ_SUITE, EverySeedAndRegressionInputIsHandled) {
     const fs::path root = fs::path(DM642_SOURCE_DIR) / "tests/unit/fuzz";
     std::vector<fs::path> files = inputs_under(root / "corpus" / DM642_FUZZ_TARGET);
     const std::vector<fs::path> regressions =

@@ -176,6 +176,9 @@ TEST(RunConfig, CameraTimingPerCamera) {
     const Config shorter = make_run_config(s, {"run.frames=2", "camera.jitter_us=1"});
     EXPECT_EQ(scenario_camera_timing(s, shorter, 0).frames, 2u);
     EXPECT_EQ(scenario_camera_timing(s, shorter, 1).jitter_cycles, 27u);  // --set: both
+    // A longer run cycles through the 5 frames (the soak runs 2,000 frames of a 25-frame trace).
+    const Config longer = make_run_config(s, {"run.frames=12"});
+    EXPECT_EQ(scenario_camera_timing(s, longer, 0).frames, 12u);
 }
 
 TEST(RelativePaths, ResolveAgainstTheScenarioFolderNotTheWorkingDirectory) {
