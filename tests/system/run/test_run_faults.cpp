@@ -73,6 +73,22 @@ TEST(RunFaults, EveryFaultIsReportedWithComponentAndTimeAndTheRunFails) {
     EXPECT_TRUE(video_failed);
 }
 
+TEST(RunFaults, TwoFaultedRunsGiveTheSameFaultsSectionAndFrames) {
+    const std::string scenario = kSource + "/tests/data/scenarios/run/faults.yaml";
+    const fs::path a = fresh_dir("faults_a");
+    const fs::path b = fresh_dir("faults_b");
+    run_dm642tb({"run", scenario, "--set", "run.frames=4", "--out", a.string()}, "faults_a");
+    run_dm642tb({"run", scenario, "--set", "run.frames=4", "--out", b.string()}, "faults_b");
+    ASSERT_TRUE(fs::exists(a / "report.json"));
+    ASSERT_TRUE(fs::exists(b / "report.json"));
+    const nlohmann::json ja = nlohmann::json::parse(slurp((a / "report.json").string()));
+    const nlohmann::json jb = nlohmann::json::parse(slurp((b / "report.json").string()));
+    EXPECT_FALSE(ja["faults"]["incidents"].empty());
+    EXPECT_EQ(ja["faults"], jb["faults"]);
+    EXPECT_EQ(ja["checks"], jb["checks"]);
+    EXPECT_EQ(slurp((a / "frames.csv").string()), slurp((b / "frames.csv").string()));
+}
+
 TEST(RunFaults, RawBt656CapturesRangeExactlyAsThePicturesTheyWereEncodedFrom) {
     const fs::path raw = fresh_dir("bt656_raw");
     const fs::path pic = fresh_dir("bt656_pictures");
