@@ -7,36 +7,42 @@
 // `guard_pipeline --cpu-class` names the reference line that applies on this CPU;
 // `guard_pipeline PAIR stereobm` measures OpenCV StereoBM (single thread) the same way, for the
 // instruction ratio in docs/performance.md; `guard_pipeline PAIR portable` our pipeline with the
-// matching's portable SSE2 path forced (kernels/matching.h).
+// matching's portable SSE2 path forced (kernels/matching.h). Two more arguments, SCALE_PCT and
+// MAX_DISPARITY, resize the pair and set the range, for the instruction-count scaling runs of
+// docs/performance.md "Scaling".
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 
 #include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "kernels/pipeline.h"
 #include "kernels/stereo_eval.h"
 
 namespace {
 
-int64_t one_run(const cv::Mat& left, const cv::Mat& right, bool stereobm) {
+int64_t one_run(const cv::Mat& left, const cv::Mat& right, bool stereobm, int max_disparity) {
     if (stereobm) {
         dm642::StereoBMParams params;
-        params.num_disparities =
-            dm642::stereobm_num_disparities(dm642::PipelineParams{}.max_disparity);
+        params.num_disparities = dm642::stereobm_num_disparities(max_disparity);
         const cv::Mat d = dm642::run_stereobm(left, right, params);
         return cv::countNonZero(d > 0);
     }
-    const dm642::PipelineResult r = dm642::run_pipeline(left, right, dm642::PipelineParams{});
+    dm642::PipelineParams params;
+    params.max_disparity = max_disparity;
+    const dm642::PipelineResult r = dm642::run_pipeline(left, right, params);
     return r.workload.valid_after_lr;
 }
 
-__attribute__((noipa)) int64_t warm_up(const cv::Mat& left, const cv::Mat& right, bool bm) {
-    return one_run(left, right, bm);
+__attribute__((noipa)) int64_t warm_up(const cv::Mat& left, const cv::Mat& right, bool bm,
+                                       int max_disparity) {
+    return one_run(left, right, bm, max_disparity);
 }
 
-__attribute__((noipa)) int64_t measured_run(const cv::Mat& left, const cv::Mat& right, bool bm) {
-    return one_run(left, right, bm);
+__attribute__((noipa)) int64_t measured_run(const cv::Mat& left, const cv::Mat& right, bool bm,
+                                            int max_disparity) {
+    return one_run(left, right, bm, max_disparity);
 }
 
 }  // namespace
@@ -64,8 +70,23 @@ int main(int argc, char** argv) {
     cv::setNumThreads(1);
     try {
         const dm642::MiddleburyPair pair = dm642::load_middlebury_pair(DM642_TEST_DATA, name);
-        warm_up(pair.left, pair.right, bm);
-        const int64_t valid = measured_run(pair.left, pair.right, bm);
+        const int scale_pct = argc > 3 ? std::atoi(argv[3]) : 100;
+        const int max_disparity =
+            argc > 4 ? std::atoi(argv[4]) : dm642::PipelineParams{}.max_disparity;
+        if (scale_pct < 10 || scale_pct > 400 || max_disparity < 1) {
+            std::fprintf(stderr, "guard_pipeline: SCALE_PCT must be 10..400, MAX_DISPARITY >= 1\n");
+            return 2;
+        }
+        cv::Mat left = pair.left;
+        cv::Mat right = pair.right;
+        if (scale_pct != 100) {
+            const double f = scale_pct / 100.0;
+            const int interp = f < 1 ? cv::INTER_AREA : cv::INTER_LINEAR;
+            cv::resize(pair.left, left, cv::Size(), f, f, interp);
+            cv::resize(pair.right, right, cv::Size(), f, f, interp);
+        }
+        warm_up(left, right, bm, max_disparity);
+        const int64_t valid = measured_run(left, right, bm, max_disparity);
         std::printf("guard_pipeline %s %s (%s): %lld valid disparities\n", name.c_str(),
                     mode.c_str(), bm ? "OpenCV" : dm642::match_vector_path(),
                     static_cast<long long>(valid));
