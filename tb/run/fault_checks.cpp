@@ -18,7 +18,7 @@ using Kind = VideoIncident::Kind;
 // counts in `detail` and the faults section keep the totals.
 constexpr size_t kMaxFailuresPerKind = 50;
 constexpr size_t kMaxDetectedPerFault = 20;
-constexpr size_t kMaxIncidentsInJson = 2000;
+constexpr size_t kMaxIncidentsInJson = 200;
 // An effect of a window fault is looked for until this long after the window closed: a
 // FIFO held full, or a ring of buffers thrown out of step, shows up a little later.
 constexpr double kAftermathMs = 5.0;
