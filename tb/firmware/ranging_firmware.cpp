@@ -361,8 +361,9 @@ void RangingFirmware::range_pair(TaskContext& ctx, uint64_t pair, uint64_t dropp
     }
 
     if (geometry_) {
-        const RangeEstimate range =
-            median_distance(disparity, *geometry_, cv::Rect(0, 0, disparity.cols, disparity.rows));
+        const cv::Rect view(0, 0, disparity.cols, disparity.rows);
+        const cv::Rect roi = fw_.distance_roi.empty() ? view : (fw_.distance_roi & view);
+        const RangeEstimate range = median_distance(disparity, *geometry_, roi);
         res.has_distance = range.has_distance;
         res.distance_mm = range.distance_mm;
     }

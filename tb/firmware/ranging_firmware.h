@@ -95,6 +95,9 @@ public:
         // (the report's Fig. 9 images and its host re-run); a count, not a flag, so a long run
         // does not hold a map per frame.
         uint64_t keep_stage_frames = 0;
+        // Where the distance is measured: the median over this rectangle's valid points
+        // (captured left-view pixels, clipped to the field); empty = the whole view.
+        cv::Rect distance_roi;
         // Issue each kernel's external L2 line fills through the EMIF while it runs, so they
         // compete with the capture EDMA and the background traffic (c64x.l2_fills_via_emif);
         // off: charge the cost model's idle-bus estimate instead.

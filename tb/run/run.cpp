@@ -132,6 +132,15 @@ int run_scenario(const RunOptions& options) {
     double rss_at_sample_mb = -1;
     RangingFirmware::Config fw_config = RangingFirmware::config_from(config);
     fw_config.keep_stage_frames = 1;  // Fig. 9, the GT comparison and the host re-run
+    fw_config.distance_roi = scenario.ground_truth.roi;
+    {
+        const CaptureGeometry field{1, config.get_bool("vp.scale_half")};
+        const cv::Rect roi = scenario.ground_truth.roi;
+        if (!roi.empty() && (roi & cv::Rect(0, 0, field.width(), field.height())) != roi)
+            throw InputError(fmt::format(
+                "{}: ground_truth.roi: [{}, {}, {}, {}] is not inside the {}x{} captured field",
+                scenario.path, roi.x, roi.y, roi.width, roi.height, field.width(), field.height()));
+    }
     // The capture plan rejects parameter combinations (vp.threshold_bytes against the field
     // size, the ring against the PaRAM): those are bad input, not internal errors.
     try {

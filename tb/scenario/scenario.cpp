@@ -368,7 +368,7 @@ private:
     void ground_truth(const YAML::Node& node) {
         r_.require_map(node, "ground_truth");
         r_.check_keys_suggest(node, "ground_truth",
-                              {"distance_cm", "disparity", "reference_cm", "reference_ms"});
+                              {"distance_cm", "disparity", "reference_cm", "reference_ms", "roi"});
         GroundTruth& g = s_.ground_truth;
         if (!node["distance_cm"] && !node["disparity"])
             r_.fail(node, "ground_truth", "expected distance_cm or disparity (or both)");
@@ -379,6 +379,19 @@ private:
                 r_.fail(node["reference_cm"], "ground_truth.reference_cm",
                         "needs ground_truth.distance_cm (the reference is shown beside it)");
             per_frame_distances(node["reference_cm"], "ground_truth.reference_cm", g.reference_cm);
+        }
+        if (node["roi"]) {
+            const YAML::Node d = node["roi"];
+            const std::string field = "ground_truth.roi";
+            if (!node["distance_cm"])
+                r_.fail(d, field, "needs ground_truth.distance_cm (the distance it locates)");
+            if (!d.IsSequence() || d.size() != 4)
+                r_.fail(d, field, "expected [x, y, width, height] in captured pixels");
+            const auto v = [&](size_t i, int64_t lo) {
+                return static_cast<int>(
+                    r_.integer_in(d[i], field + "[" + std::to_string(i) + "]", lo, 100000));
+            };
+            g.roi = cv::Rect(v(0, 0), v(1, 0), v(2, 1), v(3, 1));
         }
         if (node["reference_ms"]) {
             const YAML::Node d = node["reference_ms"];
@@ -853,6 +866,10 @@ nlohmann::json scenario_to_json(const Scenario& s) {
         gt["distance_cm"] = s.ground_truth.distance_cm;
     if (!s.ground_truth.reference_cm.empty())
         gt["reference_cm"] = s.ground_truth.reference_cm;
+    if (!s.ground_truth.roi.empty()) {
+        const cv::Rect& roi = s.ground_truth.roi;
+        gt["roi"] = {roi.x, roi.y, roi.width, roi.height};
+    }
     if (!s.ground_truth.reference_dsp_ms.empty())
         gt["reference_ms"]["dsp"] = s.ground_truth.reference_dsp_ms;
     if (!s.ground_truth.reference_pc_ms.empty())

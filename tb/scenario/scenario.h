@@ -74,6 +74,9 @@ struct GroundTruth {
     // ms per run); reported beside ours, never gated.
     std::vector<double> reference_dsp_ms;
     std::vector<double> reference_pc_ms;
+    // Where the target of distance_cm is: the captured left-view rectangle the firmware's
+    // distance is the median of; empty = the whole view.
+    cv::Rect roi;
 
     bool has_distance() const { return !distance_cm.empty(); }
     bool has_disparity() const { return !disparity_file.empty(); }

@@ -26,6 +26,11 @@ ground_truth:
   # The paper's own measurement of each distance (Table 2, "Measured distance/(cm)"), shown
   # beside ours in report.md; not gated.
   reference_cm: [119.54, 106.50, 90.75, 89.69, 81.67, 81.18, 75.22, 73.20, 66.66, 64.31]
+  # The paper measures single-point distances: the distance is the median over this captured
+  # left-view rectangle [x, y, w, h] on the board, not over the whole view (whose board edges
+  # match the plain background). The board's centre is at x = cx + f (B / 2) / Z = 196.9 (120 cm)
+  # .. 211.9 (64 cm), y = cy = 143.75 (calibration.yaml); the board is >= 137 px wide.
+  roi: [190, 134, 32, 21]
 platform:
   # Table 2's own parallaxes reach 125 px at full width, 62.5 px captured: beyond the paper's
   # 0..48 search range (see README.md). The range is widened so every distance is measurable.

@@ -235,6 +235,10 @@ TEST(RunReport, SimpleTracePutsTable2SideBySide) {
                 paper_error_sum / static_cast<double>(rows), 1e-9);
     EXPECT_TRUE(has(md, fmt::format("reference {:.3f} %",
                                     report["summary"]["reference_error_pct"].get<double>())));
+    // The target: our mean relative error at most the paper's 0.37 %, with the
+    // distance taken on the board (ground_truth.roi) as the paper's single-point distances.
+    EXPECT_EQ(report["scenario"]["ground_truth"]["roi"], nlohmann::json({190, 134, 32, 21}));
+    EXPECT_LE(report["summary"]["range_error_pct"].get<double>(), 0.37);
     // The scenario's own gate (expect.accuracy_pct 99, the paper's "more than 99%").
     bool gated = false;
     for (const auto& c : report["checks"]) {
@@ -244,6 +248,19 @@ TEST(RunReport, SimpleTracePutsTable2SideBySide) {
         }
     }
     EXPECT_TRUE(gated);
+}
+
+TEST(RunReport, GroundTruthRoiOutsideTheCapturedFieldExits2NamingTheField) {
+    const fs::path out = fresh_dir("report_roi_outside");
+    const RunResult r = run_dm642tb(
+        {"run", kSource + "/tests/data/scenarios/report/roi_outside.yaml", "--out", out.string()},
+        "report_roi_outside");
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_TRUE(has(r.err,
+                    "roi_outside.yaml: ground_truth.roi: [350, 134, 32, 21] is not inside "
+                    "the 360x288 captured field"))
+        << r.err;
+    EXPECT_FALSE(fs::exists(out / "report.json"));
 }
 
 }  // namespace
