@@ -38,14 +38,14 @@ std::optional<double> native_kernel_cpu_ms(const FrameResult& frame, const Pipel
     return ms[ms.size() / 2];
 }
 
-nlohmann::json host_speed_json(const HostSpeedProbe& probe, double sim_s, uint64_t frames_ranged,
-                               std::optional<double> kernel_ms) {
-    const double cpu = probe.cpu_s();
+nlohmann::json host_speed_json(double cpu_s, uint64_t delta_cycles, double sim_s,
+                               uint64_t frames_ranged, std::optional<double> kernel_ms) {
+    const double cpu = cpu_s;
     nlohmann::json j = {
         {"cpu_s", cpu},
         {"sim_to_cpu", cpu > 0 ? sim_s / cpu : 0.0},
-        {"delta_cycles", probe.delta_cycles()},
-        {"delta_cycles_per_cpu_s", cpu > 0 ? static_cast<double>(probe.delta_cycles()) / cpu : 0.0},
+        {"delta_cycles", delta_cycles},
+        {"delta_cycles_per_cpu_s", cpu > 0 ? static_cast<double>(delta_cycles) / cpu : 0.0},
     };
     if (frames_ranged > 0) {
         const double frame_ms = cpu * 1e3 / static_cast<double>(frames_ranged);

@@ -43,7 +43,11 @@ std::optional<double> native_kernel_cpu_ms(const FrameResult& frame, const Pipel
 // report.json host.speed: cpu_s, sim_to_cpu, delta_cycles, delta_cycles_per_cpu_s, and when
 // kernel_ms is known the per-frame split {frame_cpu_ms, kernel_ms, platform_ms} and
 // modelling_overhead = run CPU time / (ranged frames x kernel_ms) - 1.
-nlohmann::json host_speed_json(const HostSpeedProbe& probe, double sim_s, uint64_t frames_ranged,
-                               std::optional<double> kernel_ms);
+nlohmann::json host_speed_json(double cpu_s, uint64_t delta_cycles, double sim_s,
+                               uint64_t frames_ranged, std::optional<double> kernel_ms);
+inline nlohmann::json host_speed_json(const HostSpeedProbe& probe, double sim_s,
+                                      uint64_t frames_ranged, std::optional<double> kernel_ms) {
+    return host_speed_json(probe.cpu_s(), probe.delta_cycles(), sim_s, frames_ranged, kernel_ms);
+}
 
 }  // namespace dm642
