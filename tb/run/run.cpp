@@ -208,6 +208,8 @@ int run_scenario(const RunOptions& options) {
             kTailMarginMs + kMaxExtraMs);
     progress("done:");
     const double wall = wall_s();
+    // Before the checkers and the report JSON are built, so it measures the simulation.
+    const double rss_end_mb = resident_mb();
 
     // --- Observations for the checkers
     obs.budget_ms = config.get_double("budget.frame_ms");
@@ -312,7 +314,7 @@ int run_scenario(const RunOptions& options) {
     report["host"]["rss_mb"] = {
         {"after_frame_" + std::to_string(kRssSampleFrame),
          rss_at_sample_mb >= 0 ? nlohmann::json(rss_at_sample_mb) : nlohmann::json()},
-        {"end", resident_mb()}};
+        {"end", rss_end_mb}};
     const std::filesystem::path dir(out_dir);
     {
         FigureInputs figure_inputs{out_dir, obs.budget_ms, fw_config.pipeline.max_disparity, 0};

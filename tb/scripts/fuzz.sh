@@ -22,7 +22,11 @@ if [ ! -f "$build/CMakeCache.txt" ]; then
         -DCMAKE_CXX_COMPILER=clang++-14 -DDM642_FUZZ=ON -DDM642_BUILD_BENCHMARKS=OFF \
         "${launcher[@]}" >/dev/null
 fi
-ninja -C "$build" -j2 "${targets[@]/#/fuzz_}" >/dev/null
+if ! ninja -C "$build" -j2 "${targets[@]/#/fuzz_}" >"$build/build.log" 2>&1; then
+    grep -E 'error|FAILED' "$build/build.log" | head -20 >&2
+    echo "fuzz: build failed (log $build/build.log)" >&2
+    exit 3
+fi
 
 per=$(( total / ${#targets[@]} ))
 [ "$per" -lt 1 ] && per=1

@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "tests/support/cli_runner.h"
 
@@ -19,12 +21,18 @@ constexpr int kFrames = 2000;
 // docs/reliability.md: the measured growth and where this bound comes from.
 constexpr double kAllowedGrowthPerFrameKb = SOAK_KB_PER_FRAME;
 
-TEST(Soak, TwoThousandFramesOfTheDefaultTraceKeepMemoryFlat) {
-    const fs::path out = dm642::testing::fresh_dir("soak2000");
+void soak(const std::string& tag, const std::vector<std::string>& extra_sets) {
+    const fs::path out = dm642::testing::fresh_dir(tag);
     const std::string scenario = std::string(DM642_SOURCE_DIR) + "/traces/default/scenario.yaml";
-    const dm642::testing::RunResult r = dm642::testing::run_dm642tb(
-        {"run", scenario, "--set", "run.frames=" + std::to_string(kFrames), "--out", out.string()},
-        "soak2000");
+    std::vector<std::string> args = {"run", scenario, "--set",
+                                     "run.frames=" + std::to_string(kFrames)};
+    for (const std::string& s : extra_sets) {
+        args.push_back("--set");
+        args.push_back(s);
+    }
+    args.push_back("--out");
+    args.push_back(out.string());
+    const dm642::testing::RunResult r = dm642::testing::run_dm642tb(args, tag);
     ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.err;
     const nlohmann::json report =
         nlohmann::json::parse(dm642::testing::slurp((out / "report.json").string()));
@@ -36,11 +44,21 @@ TEST(Soak, TwoThousandFramesOfTheDefaultTraceKeepMemoryFlat) {
     const double early = rss["after_frame_100"].get<double>();
     const double end = rss["end"].get<double>();
     const double allowed = kAllowedGrowthPerFrameKb * static_cast<double>(frames - 100) / 1024.0;
-    EXPECT_LE(end - early, allowed) << "RSS after frame 100 " << early << " MB, at the end " << end
-                                    << " MB, peak " << report["host"]["peak_rss_mb"] << " MB";
-    std::cout << "soak: " << frames << " frames, RSS after frame 100 " << early << " MB, end "
-              << end << " MB, peak " << report["host"]["peak_rss_mb"] << " MB, wall "
-              << report["host"]["wall_s"] << " s\n";
+    std::cout << tag << ": " << frames << " frames, RSS after frame 100 " << early << " MB, end "
+              << end << " MB, peak " << report["host"]["peak_rss_mb"] << " MB, allowed growth "
+              << allowed << " MB\n";
+    EXPECT_LE(end - early, allowed)
+        << "RSS after frame 100 " << early << " MB, at the end " << end << " MB";
+}
+
+// The models, the firmware and the checkers' records alone.
+TEST(Soak, TwoThousandFramesWithoutTracesKeepMemoryFlat) {
+    soak("soak2000_no_trace", {"run.trace=false"});
+}
+
+// As the README runs it: timeline.json and waves.vcd recorded too.
+TEST(Soak, TwoThousandFramesWithTracesKeepMemoryFlat) {
+    soak("soak2000", {});
 }
 
 }  // namespace

@@ -47,6 +47,15 @@ const std::string& scenario_path() {
 
 }  // namespace
 
+#ifndef DM642_FUZZ_SUITE
+// The loader links the model libraries, so libsystemc (whose main() needs an sc_main) comes
+// along; libFuzzer has its own main and never calls it. The replay build gets it from
+// tests/support.
+extern "C" int sc_main(int, char**) {
+    return 0;
+}
+#endif
+
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const std::string& path = scenario_path();
     write_file(path, std::string(reinterpret_cast<const char*>(data), size));
