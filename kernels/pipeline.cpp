@@ -56,10 +56,10 @@ FrameScratch& frame_scratch() {
 
 // The maps a PipelineResult hands to the caller are fresh per frame, and on the measuring VM
 // the first-touch page faults of ~1.5 MB of fresh heap per 384x288 frame were a visible share
-// of a call (docs/performance.md "Kernels"). This allocator keeps up to kKept freed buffers and
-// hands one out again for the same byte size; otherwise it is OpenCV's standard allocator
-// (cv::fastMalloc). It is never destroyed: maps the caller keeps still return their buffers
-// to it, whenever they die.
+// of a call (docs/performance.md "Kernels"). This allocator keeps up to kKept freed buffers
+// (kKeptBytes in all, so large images do not pin much memory) and hands one out again for the
+// same byte size; otherwise it is OpenCV's standard allocator (cv::fastMalloc). It is never
+// destroyed: maps the caller keeps still return their buffers to it, whenever they die.
 class KeptBufferAllocator final : public cv::MatAllocator {
 public:
     cv::UMatData* allocate(int dims, const int* sizes, int type, void* data0, size_t* step,
@@ -91,6 +91,7 @@ public:
 
 private:
     static constexpr size_t kKept = 16;  // > the five maps of a result, with room for a few
+    static constexpr size_t kKeptBytes = size_t{64} << 20;
     uchar* take(size_t bytes) const {
         {
             std::lock_guard<std::mutex> lock(mutex_);
@@ -99,6 +100,7 @@ private:
                     uchar* p = kept_[i].first;
                     kept_[i] = kept_.back();
                     kept_.pop_back();
+                    kept_bytes_ -= bytes;
                     return p;
                 }
             }
@@ -108,8 +110,9 @@ private:
     void give(uchar* p, size_t bytes) const {
         {
             std::lock_guard<std::mutex> lock(mutex_);
-            if (kept_.size() < kKept) {
+            if (kept_.size() < kKept && kept_bytes_ + bytes <= kKeptBytes) {
                 kept_.emplace_back(p, bytes);
+                kept_bytes_ += bytes;
                 return;
             }
         }
@@ -117,6 +120,7 @@ private:
     }
     mutable std::mutex mutex_;
     mutable std::vector<std::pair<uchar*, size_t>> kept_;
+    mutable size_t kept_bytes_ = 0;
 };
 
 cv::MatAllocator* result_allocator() {
