@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bitset>
+#include <cstring>
 #include <stdexcept>
 
 namespace dm642::bt656 {
@@ -129,16 +130,27 @@ std::vector<uint8_t> encode_frame(const Frame422& frame) {
 
 std::vector<TimingCode> find_timing_codes(const uint8_t* data, size_t n) {
     std::vector<TimingCode> codes;
-    if (data == nullptr)
+    if (data == nullptr || n < 4)
         return codes;
-    for (size_t i = 0; i + 3 < n; ++i) {
-        if (data[i] == 0xFF && data[i + 1] == 0x00 && data[i + 2] == 0x00) {
+    // A well-formed line holds 0xFF only in its two preambles (samples are limited to 1..254),
+    // so memchr skips the rest of the line word-wise instead of testing every byte.
+    codes.reserve(2);
+    const size_t last = n - 4;  // the last position a whole preamble can start at
+    size_t i = 0;
+    while (i <= last) {
+        const void* hit = std::memchr(data + i, 0xFF, last - i + 1);
+        if (hit == nullptr)
+            break;
+        i = static_cast<size_t>(static_cast<const uint8_t*>(hit) - data);
+        if (data[i + 1] == 0x00 && data[i + 2] == 0x00) {
             TimingCode code;
             code.position = i;
             code.xy = data[i + 3];
             code.decoded = decode_xy(code.xy);
             codes.push_back(code);
-            i += 3;
+            i += 4;
+        } else {
+            ++i;
         }
     }
     return codes;

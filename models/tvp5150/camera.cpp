@@ -86,7 +86,8 @@ bool Tvp5150Camera::load_frame() {
         const cv::Mat image = frames_ ? frames_(frame_) : cv::Mat();
         if (image.empty())
             return false;
-        picture_ = fit_to_pal(image, &fit_);
+        encoded_ = &cache_.get(image);
+        fit_ = encoded_->fit;
     }
     frame_valid_ = true;
     ++stats_.frames_delivered;
@@ -104,8 +105,8 @@ void Tvp5150Camera::emit_line() {
             line_bytes_.assign(raw_frame_.begin() + static_cast<long>(raw_begin),
                                raw_frame_.begin() + static_cast<long>(raw_begin + n));
         } else {
-            line_bytes_.resize(bt656::kLineBytes);
-            bt656::encode_line(picture_, line_, line_bytes_.data());
+            const uint8_t* line = encoded_->line(line_);
+            line_bytes_.assign(line, line + bt656::kLineBytes);
         }
         if (filter_)
             filter_(frame_, line_, line_bytes_);

@@ -14,6 +14,7 @@
 #include "models/core/clock.h"
 #include "models/tvp5150/bt656.h"
 #include "models/tvp5150/bt656_sink.h"
+#include "models/tvp5150/frame_cache.h"
 #include "models/tvp5150/pal_fit.h"
 
 namespace dm642 {
@@ -63,6 +64,10 @@ public:
 
     void bind(Bt656Sink& sink) { sink_ = &sink; }
     void set_line_filter(LineFilter filter) { filter_ = std::move(filter); }
+    // Distinct source images whose encoding is kept (EncodedFrameCache); 0 re-encodes every
+    // frame. Call before sc_start.
+    void set_frame_cache_capacity(size_t n) { cache_ = EncodedFrameCache(n); }
+    const EncodedFrameCache& frame_cache() const { return cache_; }
 
     const CameraTiming& timing() const { return timing_; }
     const ClockDomain& byte_clock() const { return clock_; }
@@ -98,7 +103,8 @@ private:
     PalFit fit_;
     int line_ = 1;
     bool frame_valid_ = false;
-    bt656::Frame422 picture_;
+    EncodedFrameCache cache_;
+    const EncodedFrame* encoded_ = nullptr;  // frame_'s lines, valid until the next load
     std::vector<uint8_t> line_bytes_;
     Stats stats_;
 };

@@ -1,0 +1,60 @@
+// The BT.656 encoding of source images, kept per distinct image. Scenarios cycle through a
+// few images, and refitting + re-encoding one costs ~13 M host instructions per frame and
+// camera, more than the rest of the camera path; the encoding depends only on the image, so
+// a frame seen before is served from here. Plain C++ (OpenCV, no SystemC) so it is
+// unit-testable.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <list>
+#include <vector>
+
+#include "models/tvp5150/pal_fit.h"
+
+namespace dm642 {
+
+struct EncodedFrame {
+    PalFit fit;
+    std::vector<uint8_t> bytes;  // 625 lines of bt656::kLineBytes, line 1 first
+    const uint8_t* line(int line) const;
+};
+
+class EncodedFrameCache {
+public:
+    // capacity 0 disables caching: every get() refits and re-encodes (the reference path).
+    explicit EncodedFrameCache(size_t capacity = kDefaultCapacity) : capacity_(capacity) {}
+
+    // ~1.08 MB per entry; eight covers the shipped traces' image cycles per camera.
+    static constexpr size_t kDefaultCapacity = 8;
+
+    // The encoding of `image` (fit_to_pal + bt656 encode). The entry is keyed on the pixel
+    // buffer's address, size, step and type and holds a reference to the buffer, so the
+    // address cannot be freed and reused by another image while it is cached (a Mat over
+    // foreign memory, which cannot be pinned, is encoded every time). Callers that
+    // write into a cached image in place must clear() first. The reference stays valid until
+    // the next get() or clear().
+    const EncodedFrame& get(const cv::Mat& image);
+    void clear() { entries_.clear(); }
+
+    size_t size() const { return entries_.size(); }
+    uint64_t hits() const { return hits_; }
+    uint64_t misses() const { return misses_; }
+
+private:
+    struct Entry {
+        cv::Mat image;  // keeps the keyed buffer alive
+        EncodedFrame frame;
+    };
+    static bool same_image(const cv::Mat& a, const cv::Mat& b);
+
+    size_t capacity_;
+    std::list<Entry> entries_;  // most recently used first
+    EncodedFrame uncached_;
+    uint64_t hits_ = 0;
+    uint64_t misses_ = 0;
+};
+
+}  // namespace dm642
