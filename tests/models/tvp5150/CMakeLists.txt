@@ -1,0 +1,3 @@
+# Camera bench: one bench per executable, sc_start once.
+dm642_add_gtest(test_camera_frame_cache SOURCES test_camera_frame_cache.cpp
+                LIBS dm642_model_tvp5150 TIMEOUT 60)
