@@ -20,6 +20,7 @@
 #include "tb/run/fault_checks.h"
 #include "tb/run/figures.h"
 #include "tb/run/host_kernels.h"
+#include "tb/run/host_speed.h"
 #include "tb/run/interrupt.h"
 #include "tb/run/raw_source.h"
 #include "tb/run/report.h"
@@ -178,12 +179,16 @@ int run_scenario(const RunOptions& options) {
                              std::to_string(y.events_per_field) + ")");
         }
     }
-    // timeline.json and waves.vcd: listens to the board and the firmware from t = 0.
-    TraceRecorder trace(board, firmware, config);
 
     FifoFillLog fill_log;
     fill_log.attach(board, Board::kCameras);
 
+    // timeline.json and waves.vcd: listens to the board and the firmware from t = 0.
+    TraceRecorder trace(board, firmware, config);
+
+    // CPU time and delta cycles of the simulation only (host.speed in report.json).
+    HostSpeedProbe speed;
+    speed.start();
     const double sim_ms =
         kFramePeriodMs * static_cast<double>(frames) + max_phase_ms + kTailMarginMs;
     const InterruptGuard interrupt_guard;
@@ -207,6 +212,7 @@ int run_scenario(const RunOptions& options) {
             "dm642tb: warning: the ranging task still had work {:.0f} ms after the last frame\n",
             kTailMarginMs + kMaxExtraMs);
     progress("done:");
+    speed.stop();
     const double wall = wall_s();
     // Before the checkers and the report JSON are built, so it measures the simulation.
     const double rss_end_mb = resident_mb();
@@ -293,6 +299,10 @@ int run_scenario(const RunOptions& options) {
     totals.max_fifo_fill_bytes = max_fill;
     totals.cpu_load = board.cpu().load();
     totals.emif_utilization = board.emif().utilization();
+    // The native kernels on the first ranged pair, for the cost split per frame.
+    const std::optional<double> kernel_ms =
+        obs.frames.empty() ? std::nullopt
+                           : native_kernel_cpu_ms(obs.frames.front(), fw_config.pipeline);
     HostStats host{wall, sc_core::sc_time_stamp().to_seconds(), peak_rss_mb(), nullptr};
     // Table 3's host column: the same kernels natively on the first ranged pair, after the
     // simulation so its wall time is not in host.wall_s.
@@ -307,6 +317,8 @@ int run_scenario(const RunOptions& options) {
     nlohmann::json report =
         make_report_json(obs, checks, totals, config.to_json(), scenario_to_json(scenario), host,
                          exit_code, scenario.expect.exit_code);
+    report["host"]["speed"] =
+        host_speed_json(speed, host.sim_s, static_cast<uint64_t>(obs.frames.size()), kernel_ms);
     report["faults"] = fault_report.json;
     report["verdict"]["interrupted"] = !interrupted_by.empty();
     if (!interrupted_by.empty())
