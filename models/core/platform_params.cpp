@@ -192,6 +192,11 @@ ParamSchema build_schema() {
                  "record and write timeline.json and waves.vcd (false: neither is recorded, "
                  "and stale ones in --out are removed)",
                  "testbench switch"));
+    s.add(num("run.trace_ms", T::kDouble, "4000", "ms", 0, 1e9,
+              "timeline.json and waves.vcd cover the first this many ms of simulated time "
+              "(0 = the whole run); the recorder keeps every event in memory, so the window "
+              "bounds its memory on long runs",
+              "testbench switch: 4 s = 100 frames at 25 frames/s (docs/report-format.md)"));
     s.add(num("run.timeline_fill_us", T::kDouble, "1000", "us", 0, 1e6,
               "timeline.json FIFO counters: lowest and highest level per FIFO and window of "
               "this length (0 = every EDMA read's peak and trough; waves.vcd always has them)",

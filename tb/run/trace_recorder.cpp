@@ -41,6 +41,9 @@ TraceRecorder::TraceRecorder(Board& board, const RangingFirmware& firmware, cons
         return;
     data_.fill_window_ps =
         static_cast<uint64_t>(std::llround(config.get_double("run.timeline_fill_us") * 1e6));
+    const double window_ms = config.get_double("run.trace_ms");
+    if (window_ms > 0)
+        window_end_ps_ = static_cast<uint64_t>(std::llround(window_ms * 1e9));
     channel_fifo_.fill(-1);
     port_fifo_.assign(Board::kVideoPorts, {-1, -1, -1});
     for (const CaptureFifoPlan& f : firmware.plan().fifos) {
@@ -66,9 +69,12 @@ TraceRecorder::TraceRecorder(Board& board, const RangingFirmware& firmware, cons
         [this](const ExecContext& ctx, const sc_core::sc_time& begin, const sc_core::sc_time& end) {
             on_span(ctx, begin, end);
         });
-    board.cpu().add_ifr_observer([this](uint32_t ifr) { data_.ifr.push_back({now_ps(), ifr}); });
+    board.cpu().add_ifr_observer([this](uint32_t ifr) {
+        if (in_window(now_ps()))
+            data_.ifr.push_back({now_ps(), ifr});
+    });
     board.intc().add_event_observer([this](unsigned id) {
-        if (id < irq_event::kCount)
+        if (id < irq_event::kCount && in_window(now_ps()))
             data_.irqs.push_back({id, now_ps()});
     });
     board.edma().add_tr_observer([this](const EdmaTrRecord& r) { on_tr(r); });
@@ -109,12 +115,19 @@ void TraceRecorder::on_span(const ExecContext& ctx, const sc_core::sc_time& begi
         if (it == context_index_.end())
             return;
     }
-    data_.spans.push_back({it->second, label_index(ctx.activity()), to_ps(begin), to_ps(end)});
+    const uint64_t begin_ps = to_ps(begin);
+    if (!in_window(begin_ps))
+        return;
+    // A span that runs past the window is cut at its end, like every other track.
+    data_.spans.push_back(
+        {it->second, label_index(ctx.activity()), begin_ps, std::min(to_ps(end), window_end_ps_)});
 }
 
 void TraceRecorder::on_fill(unsigned port, unsigned component, const sc_core::sc_time& t,
                             uint32_t level) {
     if (port >= port_fifo_.size() || component >= 3 || port_fifo_[port][component] < 0)
+        return;
+    if (!in_window(to_ps(t)))
         return;
     const auto fifo = static_cast<size_t>(port_fifo_[port][component]);
     pending_[fifo].samples.push_back({static_cast<uint32_t>(fifo), to_ps(t), level});
@@ -139,6 +152,12 @@ void TraceRecorder::flush_fill(size_t fifo, bool coalesce) {
 }
 
 void TraceRecorder::on_tr(const EdmaTrRecord& r) {
+    // A TR is recorded whole or not at all: one that ends after the window is left out.
+    if (!in_window(to_ps(r.end_time))) {
+        if (r.channel < channel_fifo_.size() && channel_fifo_[r.channel] >= 0)
+            pending_[static_cast<size_t>(channel_fifo_[r.channel])].samples.clear();
+        return;
+    }
     data_.transfers.push_back({r.channel, r.queue, to_ps(r.event_time), to_ps(r.start_time),
                                to_ps(r.end_time), r.bytes, r.final, r.error});
     if (r.channel < channel_fifo_.size() && channel_fifo_[r.channel] >= 0)
@@ -153,15 +172,21 @@ void TraceRecorder::finish(const std::vector<FrameResult>& frames) {
     sync_contexts();  // a context that never ran still gets its track and running flag
     for (size_t f = 0; f < pending_.size(); ++f)
         flush_fill(f, false);
-    data_.end_ps = now_ps();
+    data_.end_ps = std::min(now_ps(), window_end_ps_);
     for (const FrameResult& f : frames) {
-        data_.frames.push_back(
-            {f.index, to_ps(f.start_time), to_ps(f.end_time), f.ranging_ms, f.features});
+        if (in_window(to_ps(f.end_time)))
+            data_.frames.push_back(
+                {f.index, to_ps(f.start_time), to_ps(f.end_time), f.ranging_ms, f.features});
     }
-    for (const OwnershipInterval& o : firmware_.ownership())
-        data_.ownership.push_back({o.camera, o.buffer, to_ps(o.begin), to_ps(o.end)});
-    for (const BufferRace& r : firmware_.buffer_races())
-        data_.races.push_back({r.camera, r.buffer, r.channel, to_ps(r.time)});
+    for (const OwnershipInterval& o : firmware_.ownership()) {
+        if (in_window(to_ps(o.begin)))
+            data_.ownership.push_back(
+                {o.camera, o.buffer, to_ps(o.begin), std::min(to_ps(o.end), window_end_ps_)});
+    }
+    for (const BufferRace& r : firmware_.buffer_races()) {
+        if (in_window(to_ps(r.time)))
+            data_.races.push_back({r.camera, r.buffer, r.channel, to_ps(r.time)});
+    }
 }
 
 void TraceRecorder::write(const std::string& dir) const {

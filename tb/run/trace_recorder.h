@@ -12,6 +12,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -33,8 +34,8 @@ struct FrameResult;
 
 class TraceRecorder {
 public:
-    // Reads run.trace (false: attaches nothing, writes nothing) and run.timeline_fill_us (the
-    // timeline's FIFO counter window).
+    // Reads run.trace (false: attaches nothing, writes nothing), run.trace_ms (the recorded
+    // window from t = 0) and run.timeline_fill_us (the timeline's FIFO counter window).
     TraceRecorder(Board& board, const RangingFirmware& firmware, const Config& config);
     TraceRecorder(const TraceRecorder&) = delete;
     TraceRecorder& operator=(const TraceRecorder&) = delete;
@@ -66,6 +67,9 @@ private:
     std::array<int, 64> channel_fifo_{};         // EDMA channel -> index into data_.fifos, -1 none
     std::vector<std::array<int, 3>> port_fifo_;  // [port][component] -> fifo index, -1 none
     std::vector<Pending> pending_;               // per fifo: samples since its last TR
+    // Events at or after this time are not recorded (run.trace_ms; max = no window).
+    uint64_t window_end_ps_ = UINT64_MAX;
+    bool in_window(uint64_t t_ps) const { return t_ps < window_end_ps_; }
     bool enabled_ = true;
     bool finished_ = false;
 };
