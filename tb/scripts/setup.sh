@@ -12,6 +12,8 @@ packages=(
     jq libxml2-dev
     # run: gtkwave views waves.vcd; its vcd2fst/fst2vcd read it back in tests/system/run
     gtkwave
+    # speed guard: callgrind instruction counts (tests/bench/callgrind_guard.sh)
+    valgrind
 )
 
 missing=()
