@@ -19,7 +19,15 @@ function(dm642_add_gtest name)
     target_compile_definitions(${name} PRIVATE DM642_TEST_DATA="${DM642_TEST_DATA}"
                                                DM642_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     dm642_target(${name})
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+    # The unit tier (tests/unit) carries the label "unit" and joins the target unit_tests, so
+    # CI's sanitizer stage can build and run it alone (tb/scripts/asan.sh ci).
+    if(CMAKE_CURRENT_SOURCE_DIR MATCHES "/tests/unit/")
+        set_property(GLOBAL APPEND PROPERTY DM642_UNIT_TEST_TARGETS ${name})
+        gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                             PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS unit)
+    else()
+        gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+    endif()
 endfunction()
 
 # Each folder owns its CMakeLists.txt; a folder joins once it has one:
@@ -32,6 +40,9 @@ foreach(folder IN LISTS test_folders)
         add_subdirectory(${folder})
     endif()
 endforeach()
+get_property(dm642_unit_test_targets GLOBAL PROPERTY DM642_UNIT_TEST_TARGETS)
+add_custom_target(unit_tests)
+add_dependencies(unit_tests ${dm642_unit_test_targets})
 
 # Repository hygiene: every C++ file is formatted, and docs/parameters.md matches the code.
 add_test(NAME style.clang_format COMMAND ${PROJECT_SOURCE_DIR}/tb/scripts/check-format.sh)

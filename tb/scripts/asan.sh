@@ -3,18 +3,24 @@
 # Usage: tb/scripts/asan.sh [full|ci]
 #   full  every test of the suite (soak excluded, as in the release preset)
 #   ci    (default) the subset CI runs, to keep the whole CI under 30 minutes on 2 cores:
-#         everything except the long dm642tb-run system tests and the scenario trace runs,
-#         which exercise the same code the model and unit tests already cover
-#         (docs/reliability.md gives the measured times and the list).
+#         the unit tier (tests/unit: kernels, parsers, scenario loader, fuzz replays, cost
+#         model, compare, sweep design, trace writers), built alone (target unit_tests) and run
+#         by label. The whole asan build alone took over 20 minutes on 2 cores, so the model
+#         and system tiers run under ASan only with `full` (docs/reliability.md).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 mode=${1:-ci}
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 cmake --preset asan >/dev/null
-cmake --build --preset asan
 case "$mode" in
-    full) ctest --preset asan ;;
-    ci) ctest --preset asan -E '^(RunCli|RunReport|RunFaults|SweepCli|CompareCli|.*TraceBaseline|SimpleTraceAccuracy)\.' ;;
+    full)
+        cmake --build --preset asan
+        ctest --preset asan
+        ;;
+    ci)
+        cmake --build --preset asan --target unit_tests
+        ctest --preset asan -L unit
+        ;;
     *) echo "asan.sh: expected full or ci, got '$mode'" >&2; exit 2 ;;
 esac
