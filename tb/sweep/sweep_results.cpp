@@ -19,8 +19,6 @@ namespace dm642 {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-namespace {
-
 // Missing or malformed files are "not finished", never an error: a point folder can be left
 // half-way by a killed run, and the answer to that is to run the point again.
 std::optional<json> read_json_file(const fs::path& path) {
@@ -34,6 +32,8 @@ std::optional<json> read_json_file(const fs::path& path) {
         return std::nullopt;
     return j;
 }
+
+namespace {
 
 std::optional<double> number_at(const json& j, const std::string& dotted) {
     const json* node = &j;

@@ -17,6 +17,10 @@
 
 namespace dm642 {
 
+// The JSON in `path`, or none when the file is missing or not valid JSON (a point a killed run
+// left half-way is unfinished, not an error).
+std::optional<nlohmann::json> read_json_file(const std::filesystem::path& path);
+
 struct PointRecord {
     enum class State { kNotRun, kCompleted, kFailed };
     SweepPoint point;

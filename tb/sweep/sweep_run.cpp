@@ -74,18 +74,6 @@ std::string duration_text(double s) {
     return fmt::format("{}h{:02}m", total / 3600, (total % 3600) / 60);
 }
 
-std::optional<json> read_json(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        return std::nullopt;
-    std::ostringstream text;
-    text << in.rdbuf();
-    json j = json::parse(text.str(), nullptr, false);
-    if (j.is_discarded())
-        return std::nullopt;
-    return j;
-}
-
 std::string last_line(const fs::path& path) {
     std::ifstream in(path);
     std::string line, last;
@@ -139,7 +127,7 @@ json manifest(const SweepSpec& spec, const std::optional<Shard>& shard, size_t d
 
 SweepSpec read_manifest(const fs::path& dir) {
     const fs::path path = dir / "sweep.json";
-    const auto j = read_json(path);
+    const auto j = read_json_file(path);
     if (!j || !j->is_object() || !j->contains("sweep"))
         throw_input_error(path.string(), "",
                           "cannot read a sweep manifest (is this a `dm642tb sweep --out` folder?)");
@@ -197,7 +185,7 @@ int run_sweep(const SweepOptions& o) {
     for (size_t i = 0; i < records.size(); ++i) {
         PointRecord& r = records[i];
         const fs::path dir = points_dir / r.point.id;
-        const auto report = read_json(dir / "report.json");
+        const auto report = read_json_file(dir / "report.json");
         if (report && is_finished_report(*report, r.config)) {
             ++skipped;
             const PointRecord old = load_point(dir, r.point, &r.config);
@@ -421,7 +409,7 @@ int merge_sweeps(const MergeOptions& o) {
     write_sweep_outputs(out, spec, records, status);
     json hosts = json::array();
     for (const std::string& input : o.inputs) {
-        const auto h = read_json(fs::path(input) / "host.json");
+        const auto h = read_json_file(fs::path(input) / "host.json");
         hosts.push_back({{"input", input}, {"host", h ? *h : json()}});
     }
     write_json_atomic((out / "host.json").string(), {{"merged_from", hosts}});
