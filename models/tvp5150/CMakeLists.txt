@@ -4,6 +4,12 @@ add_library(dm642_bt656 STATIC bt656.cpp)
 target_include_directories(dm642_bt656 PUBLIC ${PROJECT_SOURCE_DIR})
 dm642_target(dm642_bt656)
 
-add_library(dm642_model_tvp5150 STATIC pal_fit.cpp frame_cache.cpp camera.cpp)
-target_link_libraries(dm642_model_tvp5150 PUBLIC dm642_bt656 dm642_model_core dm642_opencv)
+# The PAL fit is plain C++ + OpenCV too: tools such as make_bt656_capture link it without
+# SystemC, whose shared library would otherwise demand an sc_main at link time.
+add_library(dm642_pal_fit STATIC pal_fit.cpp)
+target_link_libraries(dm642_pal_fit PUBLIC dm642_bt656 dm642_opencv)
+dm642_target(dm642_pal_fit)
+
+add_library(dm642_model_tvp5150 STATIC frame_cache.cpp camera.cpp)
+target_link_libraries(dm642_model_tvp5150 PUBLIC dm642_pal_fit dm642_model_core dm642_opencv)
 dm642_target(dm642_model_tvp5150)

@@ -8,6 +8,6 @@ dm642_add_gtest(test_board_faults SOURCES test_board_faults.cpp LIBS dm642_model
 # The generator of the shipped raw captures (traces/bt656), and the check that they are its
 # output.
 add_executable(make_bt656_capture make_bt656_capture.cpp)
-target_link_libraries(make_bt656_capture PRIVATE dm642_model_tvp5150)
+target_link_libraries(make_bt656_capture PRIVATE dm642_pal_fit)
 dm642_target(make_bt656_capture)
 dm642_add_gtest(test_board_bt656 SOURCES test_board_bt656.cpp LIBS dm642_model_board TIMEOUT 120)
