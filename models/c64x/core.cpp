@@ -117,7 +117,26 @@ void C64xCore::wait_dispatch(ExecContext& ctx) {
 }
 
 void C64xCore::consume(ExecContext& ctx, uint64_t cycles, CycleKind kind) {
-    uint64_t remaining = cycles;
+    consume(ctx, {CycleSpan{cycles, kind}});
+}
+
+void C64xCore::consume(ExecContext& ctx, std::initializer_list<CycleSpan> parts) {
+    uint64_t remaining = 0;
+    for (const CycleSpan& p : parts)
+        remaining += p.cycles;
+    const CycleSpan* part = parts.begin();
+    uint64_t left_in_part = part != parts.end() ? part->cycles : 0;
+    // Books `done` cycles to the parts in order.
+    auto book = [&](uint64_t done) {
+        while (done > 0 && part != parts.end()) {
+            const uint64_t n = std::min(done, left_in_part);
+            account(ctx, n, part->kind);
+            done -= n;
+            left_in_part -= n;
+            while (left_in_part == 0 && ++part != parts.end())
+                left_in_part = part->cycles;
+        }
+    };
     if (remaining == 0)
         wait_dispatch(ctx);
     while (remaining > 0) {
@@ -133,7 +152,7 @@ void C64xCore::consume(ExecContext& ctx, uint64_t cycles, CycleKind kind) {
         const uint64_t reached = cpu_clock_.next_cycle_at_or_after(sc_core::sc_time_stamp());
         const uint64_t done = std::min(remaining, reached > start ? reached - start : 0);
         remaining -= done;
-        account(ctx, done, kind);
+        book(done);
         if (remaining > 0 && current_ != &ctx)
             ++ctx.stats_.preemptions;
     }

@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <initializer_list>
 #include <memory>
 #include <string>
 #include <vector>
@@ -34,6 +35,12 @@ enum class CycleKind : uint8_t {
     kCpu,       // instructions of the firmware (cost model cycles)
     kStall,     // memory stalls: bus access delays, modelled cache misses
     kOverhead,  // kernel overheads: interrupt entry/exit, context switches, SEM/SWI calls
+};
+
+// A stretch of cycles of one kind; consume() of several parts spends them back to back.
+struct CycleSpan {
+    uint64_t cycles = 0;
+    CycleKind kind = CycleKind::kCpu;
 };
 
 struct ContextStats {
@@ -100,6 +107,10 @@ public:
     void wait_dispatch(ExecContext& ctx);
     // Spends `cycles` CPU cycles in ctx (preemptible). Must be called from ctx's thread.
     void consume(ExecContext& ctx, uint64_t cycles, CycleKind kind = CycleKind::kCpu);
+    // Spends the parts back to back in one preemptible wait, each booked to its own kind:
+    // the same simulated timing as one consume() per part (cycles are whole CPU cycles and
+    // nothing runs in ctx between them), with one wait instead of one per part.
+    void consume(ExecContext& ctx, std::initializer_list<CycleSpan> parts);
     ExecContext* current() const { return current_; }
 
     // Cycles charged when a context (re)gains the CPU, decided by the OS layer (DSP/BIOS

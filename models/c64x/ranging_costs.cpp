@@ -565,30 +565,48 @@ std::vector<KernelDesc> describe_ranging(const PipelineWorkload& w, const Pipeli
     return out;
 }
 
+namespace {
+
+RangingKernelCost ranging_kernel_cost(const KernelDesc& k, const PipelineWorkload& w,
+                                      const CostParams& cost) {
+    RangingKernelCost rk;
+    rk.name = k.name;
+    rk.cost = predict_kernel(k, cost);
+    if (k.name == "match_left") {
+        rk.trips = w.left_searches, rk.trip_basis = "searches";
+    } else if (k.name == "match_right") {
+        rk.trips = w.right_searches, rk.trip_basis = "searches";
+    } else if (k.name == "confidence") {
+        rk.trips = w.confidence_regions, rk.trip_basis = "regions";
+    } else if (k.name == "left_right" || k.name == "lr_lookup") {
+        rk.trips = w.valid_after_confidence, rk.trip_basis = "disparities";
+    } else if (k.name == "triangulation") {
+        rk.trips = w.valid_after_lr, rk.trip_basis = "points";
+    } else {
+        rk.trips = int64_t{w.width} * w.height, rk.trip_basis = "pixels";
+    }
+    return rk;
+}
+
+}  // namespace
+
 RangingCost predict_ranging_cost(const PipelineWorkload& w, const PipelineParams& p,
                                  const CostParams& cost) {
     RangingCost r;
-    const int64_t image = int64_t{w.width} * w.height;
-    for (const KernelDesc& k : describe_ranging(w, p, cost)) {
-        RangingKernelCost rk;
-        rk.name = k.name;
-        rk.cost = predict_kernel(k, cost);
-        if (k.name == "match_left") {
-            rk.trips = w.left_searches, rk.trip_basis = "searches";
-        } else if (k.name == "match_right") {
-            rk.trips = w.right_searches, rk.trip_basis = "searches";
-        } else if (k.name == "confidence") {
-            rk.trips = w.confidence_regions, rk.trip_basis = "regions";
-        } else if (k.name == "left_right" || k.name == "lr_lookup") {
-            rk.trips = w.valid_after_confidence, rk.trip_basis = "disparities";
-        } else if (k.name == "triangulation") {
-            rk.trips = w.valid_after_lr, rk.trip_basis = "points";
-        } else {
-            rk.trips = image, rk.trip_basis = "pixels";
-        }
-        r.kernels.push_back(std::move(rk));
-    }
+    for (const KernelDesc& k : describe_ranging(w, p, cost))
+        r.kernels.push_back(ranging_kernel_cost(k, w, cost));
     return r;
+}
+
+std::optional<RangingKernelCost> predict_ranging_kernel(const PipelineWorkload& w,
+                                                        const PipelineParams& p,
+                                                        const CostParams& cost,
+                                                        const std::string& name) {
+    for (const KernelDesc& k : describe_ranging(w, p, cost)) {
+        if (k.name == name)
+            return ranging_kernel_cost(k, w, cost);
+    }
+    return std::nullopt;
 }
 
 PipelineWorkload synthetic_workload(const PipelineParams& p, int width, int height,

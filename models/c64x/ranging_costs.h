@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,12 @@ std::vector<KernelDesc> describe_ranging(const PipelineWorkload& workload,
 
 RangingCost predict_ranging_cost(const PipelineWorkload& workload, const PipelineParams& params,
                                  const CostParams& cost);
+// One kernel of predict_ranging_cost (the same numbers) without predicting the others: the
+// firmware charges kernel by kernel as the workload becomes known. nullopt for an unknown name.
+std::optional<RangingKernelCost> predict_ranging_kernel(const PipelineWorkload& workload,
+                                                        const PipelineParams& params,
+                                                        const CostParams& cost,
+                                                        const std::string& name);
 
 // A synthetic workload at the paper's parameters (paper 4.1: 360x288, 15x15, 0..48) with
 // `feature_fraction` of the pixels as features. The downstream ratios (matches, survivors)

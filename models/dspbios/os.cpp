@@ -48,8 +48,11 @@ void TaskContext::stall(uint64_t cycles) {
 }
 
 void TaskContext::consume(uint64_t cpu_cycles, uint64_t stall_cycles) {
-    consume(cpu_cycles);
-    stall(stall_cycles);
+    consume({CycleSpan{cpu_cycles, CycleKind::kCpu}, CycleSpan{stall_cycles, CycleKind::kStall}});
+}
+
+void TaskContext::consume(std::initializer_list<CycleSpan> parts) {
+    os_.core_.consume(thread_.exec_, parts);
 }
 
 void TaskContext::overhead(uint64_t cycles) {

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <initializer_list>
 #include <map>
 #include <memory>
 #include <string>
@@ -162,7 +163,9 @@ public:
     // CPU time: `cycles` instruction cycles / memory stall cycles, preemptible.
     void consume(uint64_t cycles);
     void stall(uint64_t cycles);
-    void consume(uint64_t cpu_cycles, uint64_t stall_cycles);
+    void consume(uint64_t cpu_cycles, uint64_t stall_cycles);  // CPU, then stall
+    // The parts back to back in one preemptible wait (C64xCore::consume of parts).
+    void consume(std::initializer_list<CycleSpan> parts);
 
     // SEM_pend / SEM_post. sem_pend returns false on timeout (or when the count is 0 and
     // timeout is 0).

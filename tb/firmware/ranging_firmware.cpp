@@ -201,10 +201,11 @@ cv::Mat RangingFirmware::read_field(TaskContext& ctx, unsigned camera, unsigned 
     return m;
 }
 
-void RangingFirmware::charge(TaskContext& ctx, const RangingCost& cost, const char* kernel,
+void RangingFirmware::charge(TaskContext& ctx, const PipelineWorkload& work, const char* kernel,
                              FrameResult& result) {
-    const RangingKernelCost* k = cost.find(kernel);
-    if (k == nullptr)
+    const std::optional<RangingKernelCost> k =
+        predict_ranging_kernel(work, fw_.pipeline, fw_.cost, kernel);
+    if (!k)
         throw std::logic_error(std::string("ranging firmware: no cost for kernel ") + kernel);
     const MemCost& mem = k->cost.mem;
     KernelCycles charged{kernel, k->cost.cpu_cycles, k->cost.stall_cycles, k->cost.stall_cycles, 0};
@@ -222,21 +223,30 @@ void RangingFirmware::charge(TaskContext& ctx, const RangingCost& cost, const ch
             const auto t = static_cast<uint64_t>(total);
             return t * (i + 1) / slices - t * i / slices;
         };
+        // Slice i's fill stall and slice i+1's computation run back to back with nothing in
+        // between, so they share one wait: the fills are still issued at the end of each
+        // slice's computation, as with one wait per part, at a third of the scheduler cost.
         charged.stall_cycles = 0;
+        uint64_t fill_stall = 0;
         for (uint64_t i = 0; i < slices; ++i) {
             const uint64_t l1d = share(mem.l1d_stall_cycles, i);
-            ctx.consume(share(k->cost.cpu_cycles, i), l1d);
+            ctx.consume({CycleSpan{fill_stall, CycleKind::kStall},
+                         CycleSpan{share(k->cost.cpu_cycles, i), CycleKind::kCpu},
+                         CycleSpan{l1d, CycleKind::kStall}});
             const uint64_t fills = share(mem.l2_misses, i);
-            charged.stall_cycles += static_cast<int64_t>(l1d + line_fills(ctx, fills, result));
+            fill_stall = issue_line_fills(ctx, fills, result);
+            charged.stall_cycles += static_cast<int64_t>(l1d + fill_stall);
             charged.line_fills += static_cast<int64_t>(fills);
         }
+        ctx.stall(fill_stall);
     }
     ctx.set_activity("");
     result.charged_cycles += charged.cpu_cycles + charged.stall_cycles;
     result.kernels.push_back(std::move(charged));
 }
 
-uint64_t RangingFirmware::line_fills(TaskContext& ctx, uint64_t count, const FrameResult& pair) {
+uint64_t RangingFirmware::issue_line_fills(TaskContext& ctx, uint64_t count,
+                                           const FrameResult& pair) {
     // Lines walk the owned pair's Y buffers, left then right, in address order (the streaming
     // pattern the cost model assumed), so the SDRAM sees the row hits and misses of a real
     // sequential read.
@@ -249,21 +259,45 @@ uint64_t RangingFirmware::line_fills(TaskContext& ctx, uint64_t count, const Fra
         }
     }
     const uint64_t lines_per_field = std::max<uint64_t>(1, field_bytes / kLineFillBytes);
+    // Back-to-back fills of adjacent lines go out as one read: the EMIF splits an access at
+    // burst boundaries and serves the chunks back to back, exactly as it serves the separate
+    // fills (each arriving at the previous one's end), as long as every line boundary is a
+    // burst boundary. Otherwise each line is its own read.
+    const uint32_t burst = board_.emif().config().burst_bytes;
+    const bool lines_merge = burst != 0 && kLineFillBytes % burst == 0;
     sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
-    std::array<uint8_t, kLineFillBytes> line{};
+    uint64_t run_address = 0;
+    uint64_t run_lines = 0;
+    auto flush = [&] {
+        if (run_lines == 0)
+            return;
+        const auto bytes = static_cast<unsigned>(run_lines * kLineFillBytes);
+        if (fill_buffer_.size() < bytes)
+            fill_buffer_.resize(bytes);
+        const auto status =
+            board_.transport(tlm::TLM_READ_COMMAND, run_address, fill_buffer_.data(), bytes, delay,
+                             MasterKind::kL2Cache);
+        fill_errors_ += status != tlm::TLM_OK_RESPONSE ? run_lines : 0;
+        run_lines = 0;
+    };
     for (uint64_t i = 0; i < count; ++i) {
         const uint64_t n = fill_cursor_++ % (kCameras * lines_per_field);
         const uint64_t address = base[n / lines_per_field] + (n % lines_per_field) * kLineFillBytes;
-        const auto status = board_.transport(tlm::TLM_READ_COMMAND, address, line.data(),
-                                             kLineFillBytes, delay, MasterKind::kL2Cache);
-        fill_errors_ += status != tlm::TLM_OK_RESPONSE;
+        const bool extends =
+            lines_merge && run_lines > 0 && address == run_address + run_lines * kLineFillBytes;
+        if (!extends) {
+            flush();
+            run_address = address;
+        }
+        ++run_lines;
+        if (!lines_merge || run_address % kLineFillBytes != 0)
+            flush();
     }
+    flush();
     const ClockDomain& cpu = board_.cpu_clock();
     const sc_core::sc_time now = ctx.now();
     const uint64_t wait = cpu.next_cycle_at_or_after(now + delay) - cpu.next_cycle_at_or_after(now);
-    const uint64_t stall = wait + count * static_cast<uint64_t>(fw_.cost.l2_miss_overhead_cycles);
-    ctx.stall(stall);
-    return stall;
+    return wait + count * static_cast<uint64_t>(fw_.cost.l2_miss_overhead_cycles);
 }
 
 void RangingFirmware::range_pair(TaskContext& ctx, uint64_t pair, uint64_t dropped) {
@@ -296,9 +330,7 @@ void RangingFirmware::range_pair(TaskContext& ctx, uint64_t pair, uint64_t dropp
     work.disparities = params.max_disparity - params.min_disparity + 1;
     const GaussianKernel kernel = make_gaussian_kernel(params.gauss_size, params.gauss_sigma);
     work.gauss_taps = static_cast<int>(kernel.taps.size());
-    auto stage = [&](const char* name) {
-        charge(ctx, predict_ranging_cost(work, params, fw_.cost), name, res);
-    };
+    auto stage = [&](const char* name) { charge(ctx, work, name, res); };
 
     cv::Mat left_g, right_g;
     gaussian_blur(left, left_g, kernel);

@@ -147,10 +147,11 @@ private:
     void isr_body(TaskContext& ctx);
     void task_body(TaskContext& ctx);
     void range_pair(TaskContext& ctx, uint64_t pair, uint64_t dropped);
-    void charge(TaskContext& ctx, const RangingCost& cost, const char* kernel, FrameResult& result);
-    // Reads `count` L2 lines of the pair through the EMIF as the L2 controller would and
-    // stalls the task for the time they took; returns the stall cycles.
-    uint64_t line_fills(TaskContext& ctx, uint64_t count, const FrameResult& pair);
+    void charge(TaskContext& ctx, const PipelineWorkload& work, const char* kernel,
+                FrameResult& result);
+    // Reads `count` L2 lines of the pair through the EMIF as the L2 controller would; returns
+    // the stall cycles they cost the task, which the caller then spends.
+    uint64_t issue_line_fills(TaskContext& ctx, uint64_t count, const FrameResult& pair);
     cv::Mat read_field(TaskContext& ctx, unsigned camera, unsigned buffer);
     void on_tr(const EdmaTrRecord& record);
     uint64_t hwi_cycles() const;
@@ -185,7 +186,8 @@ private:
     uint64_t isr_bus_errors_ = 0;
     uint64_t debug_reads_ = 0;
     uint64_t read_errors_ = 0;
-    uint64_t fill_cursor_ = 0;  // next line of the pair the line fills read
+    uint64_t fill_cursor_ = 0;          // next line of the pair the line fills read
+    std::vector<uint8_t> fill_buffer_;  // where the line fills' (unused) bytes land
     uint64_t fill_errors_ = 0;
 };
 

@@ -289,5 +289,56 @@ TEST(EmifArbitration, CpuAccessDuringStreamWaitsForOneBurst) {
     EXPECT_EQ(emif.stats(MasterKind::kEdma).bytes_read, 64u * 1024);
 }
 
+// The firmware sends back-to-back L2 line fills of adjacent lines as one read. That is exact
+// only if the EMIF times one access of N lines like N accesses issued back to back (each
+// arriving at the previous one's end): the same end, bursts, row hits/misses and refreshes.
+// The lines here cross an SDRAM row and a refresh falls due among them.
+TEST(EmifTransport, AdjacentLinesInOneReadTimeLikeBackToBackReads) {
+    const EmifConfig cfg = EmifConfig::from(Config{});
+    constexpr uint64_t kLine = 128, kLines = 6;
+    ASSERT_EQ(kLine % cfg.burst_bytes, 0u);
+    Emif split("split", cfg), merged("merged", cfg);
+    BoardPorts split_ports("split_ports", split), merged_ports("merged_ports", merged);
+    const uint64_t base = 3 * cfg.geometry.row_bytes() - 3 * kLine;
+    std::vector<uint8_t> buf(kLines * kLine);
+    auto read = [&buf](BoardPorts& ports, uint64_t address, uint64_t bytes, sc_core::sc_time& d) {
+        tlm::tlm_generic_payload tx;
+        tx.set_command(tlm::TLM_READ_COMMAND);
+        tx.set_address(address);
+        tx.set_data_ptr(buf.data());
+        tx.set_data_length(static_cast<unsigned>(bytes));
+        tx.set_streaming_width(static_cast<unsigned>(bytes));
+        ports.data->b_transport(tx, d);
+        EXPECT_TRUE(tx.is_response_ok());
+    };
+    sc_core::sc_time split_delay, merged_delay;
+    Runner reader("reader", [&] {
+        // Start a few cycles before the first refresh is due, so it lands among the lines.
+        sc_core::wait(split.clock().time_of_cycle(split.sdram().next_refresh_cycle() - 20));
+        for (uint64_t i = 0; i < kLines; ++i)
+            read(split_ports, base + i * kLine, kLine, split_delay);
+        read(merged_ports, base, kLines * kLine, merged_delay);
+    });
+    sc_core::sc_start();
+    EXPECT_GT(split_delay, sc_core::SC_ZERO_TIME);
+    EXPECT_EQ(split_delay, merged_delay);
+    const EmifMasterStats& a = split.stats(MasterKind::kCpu);
+    const EmifMasterStats& b = merged.stats(MasterKind::kCpu);
+    EXPECT_EQ(a.bursts, kLines * kLine / cfg.burst_bytes);
+    EXPECT_EQ(a.bursts, b.bursts);
+    EXPECT_EQ(a.busy_cycles, b.busy_cycles);
+    EXPECT_EQ(a.latency_sum_cycles, b.latency_sum_cycles);
+    EXPECT_EQ(a.latency_max_cycles, b.latency_max_cycles);
+    const SdramStats& sa = split.sdram().stats();
+    const SdramStats& sb = merged.sdram().stats();
+    EXPECT_GE(sa.refreshes, 1u);
+    EXPECT_GE(sa.row_idle + sa.row_conflicts, 2u) << "the lines open a second row";
+    EXPECT_EQ(sa.refreshes, sb.refreshes);
+    EXPECT_EQ(sa.row_hits, sb.row_hits);
+    EXPECT_EQ(sa.row_idle, sb.row_idle);
+    EXPECT_EQ(sa.row_conflicts, sb.row_conflicts);
+    EXPECT_EQ(sa.busy_cycles, sb.busy_cycles);
+}
+
 }  // namespace
 }  // namespace dm642

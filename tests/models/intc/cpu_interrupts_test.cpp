@@ -182,5 +182,70 @@ TEST(CpuInterrupts, NmiPreemptsAMaskableHandler) {
     EXPECT_EQ(isr4.running_time, b.cpu.time_of_cycle(1000));
 }
 
+// A consume of several parts must time and book exactly like one consume per part, also when
+// interrupts land inside its parts (the firmware's line-fill slices rely on it). Parts of
+// 300 CPU, 200 stall, 500 CPU cycles: TINT0 at 480 lands in the stall part (the task has done
+// 480), the one at 960 in the last part (it has done 860); each handler takes 100 cycles.
+struct PartsBench : Bench {
+    ExecContext& task = core.create_context("task", 1, ContextKind::kTask);
+    sc_core::sc_time finish;
+    template <typename Body>
+    void run(Body body) {
+        handler(14, 100);
+        sc_core::sc_spawn(
+            [this, body] {
+                core.set_ier((1u << 14) | (1u << 1));
+                core.set_gie(true);
+                start_timer(60);  // TINT0 every 8 * 60 = 480 CPU cycles
+                core.make_ready(task);
+                body();
+                finish = sc_core::sc_time_stamp();
+                core.block(task);
+            },
+            "task_thread");
+        sc_core::sc_start(cpu.time_of_cycle(1400));  // before the third TINT0 (1440)
+    }
+};
+
+TEST(CpuConsumeParts, PartsTimeAndBookLikeSeparateConsumes) {
+    PartsBench b;
+    b.run([&b] {
+        b.core.consume(b.task, {CycleSpan{300, CycleKind::kCpu}, CycleSpan{200, CycleKind::kStall},
+                                CycleSpan{500, CycleKind::kCpu}});
+    });
+    EXPECT_EQ(b.finish, b.cpu.time_of_cycle(1000 + 2 * 100)) << "two handlers' cycles added";
+    EXPECT_EQ(b.task.stats().cpu_cycles, 800u);
+    EXPECT_EQ(b.task.stats().stall_cycles, 200u);
+    EXPECT_EQ(b.task.stats().preemptions, 2u);
+}
+
+TEST(CpuConsumeParts, SeparateConsumesGiveTheSameFinish) {
+    PartsBench b;
+    b.run([&b] {
+        b.core.consume(b.task, 300, CycleKind::kCpu);
+        b.core.consume(b.task, 200, CycleKind::kStall);
+        b.core.consume(b.task, 500, CycleKind::kCpu);
+    });
+    EXPECT_EQ(b.finish, b.cpu.time_of_cycle(1000 + 2 * 100));
+    EXPECT_EQ(b.task.stats().cpu_cycles, 800u);
+    EXPECT_EQ(b.task.stats().stall_cycles, 200u);
+    EXPECT_EQ(b.task.stats().preemptions, 2u);
+}
+
+TEST(CpuConsumeParts, EmptyPartsAreSkippedAndBookingFollowsTheOrder) {
+    PartsBench b;
+    b.run([&b] {
+        b.core.consume(b.task,
+                       {CycleSpan{0, CycleKind::kStall}, CycleSpan{600, CycleKind::kCpu},
+                        CycleSpan{0, CycleKind::kCpu}, CycleSpan{50, CycleKind::kOverhead}});
+    });
+    // TINT0 at 480 splits the CPU part; the overhead part runs after it.
+    EXPECT_EQ(b.finish, b.cpu.time_of_cycle(650 + 100));
+    EXPECT_EQ(b.task.stats().cpu_cycles, 600u);
+    EXPECT_EQ(b.task.stats().preemptions, 1u);
+    EXPECT_EQ(b.task.stats().stall_cycles, 0u);
+    EXPECT_EQ(b.task.stats().overhead_cycles, 50u);
+}
+
 }  // namespace
 }  // namespace dm642
