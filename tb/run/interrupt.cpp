@@ -2,8 +2,11 @@
 
 #include <unistd.h>
 
+#include <systemc>
+
 #include <csignal>
 #include <cstdio>
+#include <vector>
 
 namespace dm642 {
 
@@ -61,6 +64,40 @@ double resident_mb() {
         return 0;
     return static_cast<double>(resident) * static_cast<double>(::sysconf(_SC_PAGESIZE)) /
            (1024.0 * 1024.0);
+}
+
+namespace {
+
+void collect_threads(const std::vector<sc_core::sc_object*>& objects,
+                     std::vector<sc_core::sc_process_handle>& threads) {
+    for (sc_core::sc_object* object : objects) {
+        const sc_core::sc_process_handle handle(object);
+        if (handle.valid() && handle.proc_kind() != sc_core::SC_METHOD_PROC_ &&
+            !handle.terminated())
+            threads.push_back(handle);
+        collect_threads(object->get_child_objects(), threads);
+    }
+}
+
+}  // namespace
+
+void unwind_suspended_threads() {
+    // kill() must come from a process while the simulation runs: one spawned process does it
+    // in a single delta cycle, which leaves simulated time where it was.
+    // Without dont_initialize() a process spawned now runs in the next evaluation phase.
+    sc_core::sc_spawn_options options;
+    options.spawn_method();
+    sc_core::sc_spawn(
+        [] {
+            std::vector<sc_core::sc_process_handle> threads;
+            collect_threads(sc_core::sc_get_top_level_objects(), threads);
+            for (sc_core::sc_process_handle& thread : threads) {
+                if (!thread.terminated())
+                    thread.kill();
+            }
+        },
+        "unwind_suspended_threads", &options);
+    sc_core::sc_start(sc_core::SC_ZERO_TIME);
 }
 
 }  // namespace dm642

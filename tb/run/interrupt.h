@@ -23,6 +23,13 @@ public:
     static const char* signal_name();
 };
 
+// Kills every SystemC thread process that has not ended, so each suspended stack unwinds and
+// its locals are destroyed. An interrupted run stops its threads mid-kernel: their frames hold
+// images and vectors on coroutine stacks that LeakSanitizer cannot see, and the objects the
+// threads work on are destroyed at the end of the run while those frames still point at them.
+// Call between sc_start calls, before the models go out of scope.
+void unwind_suspended_threads();
+
 // Resident set size now (not the peak), from /proc/self/statm; 0 when unavailable.
 double resident_mb();
 

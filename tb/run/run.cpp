@@ -344,6 +344,7 @@ int run_scenario(const RunOptions& options) {
     trace.write(out_dir);
     // report.json last: its presence means the run finished and the other files are complete.
     write_json_atomic((dir / "report.json").string(), report);
+    unwind_suspended_threads();
     std::cerr << fmt::format("dm642tb: {}: {} (report in {})\n", scenario.name,
                              exit_code == 0 ? "PASS" : "FAIL", out_dir);
     return exit_code;

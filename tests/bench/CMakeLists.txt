@@ -19,12 +19,16 @@ add_executable(guard_pipeline guard_pipeline.cpp)
 target_link_libraries(guard_pipeline PRIVATE dm642_kernels)
 target_compile_definitions(guard_pipeline PRIVATE DM642_TEST_DATA="${DM642_TEST_DATA}")
 dm642_target(guard_pipeline)
-add_test(NAME speed.callgrind_pipeline
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/callgrind_guard.sh $<TARGET_FILE:guard_pipeline>
-                 ${CMAKE_CURRENT_SOURCE_DIR}/guard_reference.txt tsukuba)
-# The portable SSE2 path too, which CPUs with AVX2 never take by themselves.
-add_test(NAME speed.callgrind_pipeline_portable
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/callgrind_guard.sh $<TARGET_FILE:guard_pipeline>
-                 ${CMAKE_CURRENT_SOURCE_DIR}/guard_reference.txt tsukuba portable)
-set_tests_properties(speed.callgrind_pipeline speed.callgrind_pipeline_portable
-                     PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+# The reference counts are those of the Release build; a sanitized or Debug build runs other
+# instructions, so there the guard is not registered.
+if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT DM642_SANITIZE)
+    add_test(NAME speed.callgrind_pipeline
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/callgrind_guard.sh $<TARGET_FILE:guard_pipeline>
+                     ${CMAKE_CURRENT_SOURCE_DIR}/guard_reference.txt tsukuba)
+    # The portable SSE2 path too, which CPUs with AVX2 never take by themselves.
+    add_test(NAME speed.callgrind_pipeline_portable
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/callgrind_guard.sh $<TARGET_FILE:guard_pipeline>
+                     ${CMAKE_CURRENT_SOURCE_DIR}/guard_reference.txt tsukuba portable)
+    set_tests_properties(speed.callgrind_pipeline speed.callgrind_pipeline_portable
+                         PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
