@@ -1,5 +1,6 @@
 #include "models/core/bus.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace dm642 {
@@ -19,6 +20,9 @@ void Bus::map(uint64_t base, uint64_t size, unsigned target_index, std::string t
         }
     }
     map_.push_back({base, size, target_index, std::move(target_name)});
+    const auto at = std::upper_bound(by_base_.begin(), by_base_.end(), base,
+                                     [this](uint64_t b, size_t i) { return b < map_[i].base; });
+    by_base_.insert(at, map_.size() - 1);
 }
 
 const Bus::Mapping* Bus::decode(uint64_t address) const {
@@ -28,9 +32,13 @@ const Bus::Mapping* Bus::decode(uint64_t address) const {
         if (address >= m.base && address - m.base < m.size)
             return &m;
     }
-    for (size_t i = 0; i < map_.size(); ++i) {
+    // The last mapping whose base is <= address is the only candidate.
+    const auto after = std::upper_bound(by_base_.begin(), by_base_.end(), address,
+                                        [this](uint64_t a, size_t i) { return a < map_[i].base; });
+    if (after != by_base_.begin()) {
+        const size_t i = *(after - 1);
         const Mapping& m = map_[i];
-        if (address >= m.base && address - m.base < m.size) {
+        if (address - m.base < m.size) {
             last_hit_ = i;
             return &m;
         }

@@ -43,9 +43,12 @@ private:
     bool get_direct_mem_ptr(int id, tlm::tlm_generic_payload& tx, tlm::tlm_dmi& dmi);
     void invalidate_direct_mem_ptr(int id, sc_dt::uint64 start, sc_dt::uint64 end);
 
-    std::vector<Mapping> map_;
+    std::vector<Mapping> map_;  // in the order mapped
+    // Indices into map_ by ascending base, for a binary search on a miss of last_hit_: the
+    // EDMA alternates between a video-port FIFO and SDRAM, so half its decodes miss.
+    std::vector<size_t> by_base_;
     // Index of the last mapping hit: a master's transactions come in runs to one target
-    // (EDMA bursts, line fills), so most decodes end at the first comparison.
+    // (line fills, CPU accesses), so most decodes end at the first comparison.
     mutable size_t last_hit_ = 0;
     uint64_t decode_errors_ = 0;
 };

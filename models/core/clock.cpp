@@ -25,12 +25,16 @@ ClockDomain::ClockDomain(std::string name, uint64_t frequency_hz)
     max_fast_ps_ = kMax / den_;
 }
 
-sc_core::sc_time ClockDomain::time_of_cycle(uint64_t cycles) const {
+uint64_t ClockDomain::ps_of_cycle(uint64_t cycles) const {
     // Rounded up: the first picosecond at or after the true edge, so cycle_at() inverts it.
     if (cycles <= max_fast_cycles_)
-        return from_ps((cycles * num_ + den_ - 1) / den_);
+        return (cycles * num_ + den_ - 1) / den_;
     const u128 ps = (static_cast<u128>(cycles) * kPsPerSecond + frequency_hz_ - 1) / frequency_hz_;
-    return from_ps(static_cast<uint64_t>(ps));
+    return static_cast<uint64_t>(ps);
+}
+
+sc_core::sc_time ClockDomain::time_of_cycle(uint64_t cycles) const {
+    return from_ps(ps_of_cycle(cycles));
 }
 
 uint64_t ClockDomain::cycle_at(const sc_core::sc_time& t) const {
@@ -43,7 +47,7 @@ uint64_t ClockDomain::cycle_at(const sc_core::sc_time& t) const {
 
 uint64_t ClockDomain::next_cycle_at_or_after(const sc_core::sc_time& t) const {
     uint64_t c = cycle_at(t);
-    if (time_of_cycle(c) < t)
+    if (ps_of_cycle(c) < to_ps(t))
         ++c;
     return c;
 }

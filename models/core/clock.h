@@ -37,6 +37,9 @@ private:
     // several times per transaction, and with the fraction reduced the products fit 64 bits
     // for any realistic run (the 128-bit path remains for the rest), which avoids a 128-bit
     // division per conversion. Results are identical either way.
+    // Picoseconds of time_of_cycle(cycles), without building an sc_time.
+    uint64_t ps_of_cycle(uint64_t cycles) const;
+
     uint64_t num_ = 0;
     uint64_t den_ = 1;
     uint64_t max_fast_cycles_ = 0;  // time_of_cycle() is exact in 64 bits up to here

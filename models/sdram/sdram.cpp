@@ -187,7 +187,9 @@ SdramBurst Sdram::access(uint64_t earliest_cycle, uint64_t offset, uint64_t byte
     SdramBurst b;
     uint64_t start = std::max(earliest_cycle, busy_until_);
     const uint64_t refreshes_before = stats_.refreshes;
-    refresh_until(start);
+    // refresh_until() changes nothing before the next refresh is due (the common case).
+    if (next_refresh_cycle_ <= start)
+        refresh_until(start);
     b.refreshes = static_cast<uint32_t>(stats_.refreshes - refreshes_before);
     b.start_cycle = start;
 

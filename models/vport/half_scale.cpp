@@ -1,5 +1,11 @@
 #include "models/vport/half_scale.h"
 
+#include <algorithm>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace dm642 {
 
 namespace {
@@ -34,9 +40,42 @@ void half_scale_line(const uint8_t* in, size_t n_in, uint8_t* out) {
         out[j] = clamped_output(in, last, j);
     // Interior: the same sum, written so the compiler can vectorise it (max/shift/min equal
     // finish() for every int: a non-negative sum / 128 is sum >> 7).
-    long interior_end = j;
-    while (interior_end < n_out && 2 * interior_end + 2 <= last)
-        ++interior_end;
+    // The first output whose last tap 2j + 2 passes the end of the line.
+    const long past_interior = last >= 2 ? (last - 2) / 2 + 1 : 0;
+    const long interior_end = std::max(j, std::min(n_out, past_interior));
+#if defined(__SSE2__)
+    // Eight outputs at a time, exact: a 16-byte load at input 2k-2 holds, per 16-bit lane i,
+    // the even sample Y[2(k+i)-2] in its low byte and the odd one Y[2(k+i)-1] in its high
+    // byte. The positive taps and the rounding term stay below 2^16 (34 234 at most), the
+    // negative ones are subtracted with unsigned saturation, which is the clamp at 0, and
+    // the pack to bytes is the clamp at 255.
+    const __m128i low_byte = _mm_set1_epi16(0x00FF);
+    const __m128i tap_side = _mm_set1_epi16(static_cast<short>(kHalfScaleTaps[1]));
+    const __m128i tap_centre = _mm_set1_epi16(static_cast<short>(kHalfScaleTaps[2]));
+    const __m128i tap_outer = _mm_set1_epi16(static_cast<short>(-kHalfScaleTaps[0]));
+    const __m128i rounding = _mm_set1_epi16(64);
+    static_assert(kHalfScaleTaps[0] == kHalfScaleTaps[4] &&
+                      kHalfScaleTaps[1] == kHalfScaleTaps[3] && kHalfScaleTaps[0] < 0 &&
+                      kHalfScaleTaps[1] > 0 && kHalfScaleTaps[2] > 0,
+                  "the vector path assumes symmetric taps, negative outside");
+    for (; j + 8 <= interior_end && 2 * j + 17 <= last; j += 8) {
+        const __m128i before = _mm_loadu_si128(reinterpret_cast<const __m128i*>(in + 2 * j - 2));
+        const __m128i centre = _mm_loadu_si128(reinterpret_cast<const __m128i*>(in + 2 * j));
+        const __m128i after = _mm_loadu_si128(reinterpret_cast<const __m128i*>(in + 2 * j + 2));
+        const __m128i e0 = _mm_and_si128(before, low_byte);
+        const __m128i o0 = _mm_srli_epi16(before, 8);
+        const __m128i e1 = _mm_and_si128(centre, low_byte);
+        const __m128i o1 = _mm_srli_epi16(centre, 8);
+        const __m128i e2 = _mm_and_si128(after, low_byte);
+        const __m128i positive =
+            _mm_add_epi16(_mm_add_epi16(_mm_mullo_epi16(_mm_add_epi16(o0, o1), tap_side),
+                                        _mm_mullo_epi16(e1, tap_centre)),
+                          rounding);
+        const __m128i negative = _mm_mullo_epi16(_mm_add_epi16(e0, e2), tap_outer);
+        const __m128i v = _mm_srli_epi16(_mm_subs_epu16(positive, negative), 7);
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(out + j), _mm_packus_epi16(v, v));
+    }
+#endif
     for (; j < interior_end; ++j) {
         const uint8_t* p = in + 2 * j - 2;
         const int sum = 64 + kHalfScaleTaps[0] * p[0] + kHalfScaleTaps[1] * p[1] +

@@ -162,13 +162,13 @@ void VideoPort::advance_fifo(Fifo& fifo, uint64_t cycle) {
         const uint64_t k = arrived - s.consumed;
         const uint64_t space = fifo.capacity - fifo.data.size();
         const uint64_t acc = std::min(k, space);
-        fifo.data.insert(fifo.data.end(), fifo.pending.begin(), fifo.pending.begin() + acc);
-        fifo.pending.erase(fifo.pending.begin(), fifo.pending.begin() + acc);
+        fifo.data.append(fifo.pending.front(), acc);
+        fifo.pending.pop(acc);
         fifo.accepted += acc;
         if (k > acc) {
             // Assumption (hardware behaviour not found): bytes that find the FIFO full are
             // discarded; capture continues with the next byte that fits.
-            fifo.pending.erase(fifo.pending.begin(), fifo.pending.begin() + (k - acc));
+            fifo.pending.pop(k - acc);
             fifo.dropped += k - acc;
             if (!fifo.first_overrun_cycle)
                 fifo.first_overrun_cycle = s.arrival(s.consumed + acc);
@@ -356,8 +356,8 @@ void VideoPort::push_line(Fifo& fifo, const uint8_t* bytes, uint32_t count, uint
     // Every captured line starts on a doubleword boundary (S12): pad with zeros
     // (the pad value is an assumption).
     const uint32_t padded = round_up8(count);
-    fifo.pending.insert(fifo.pending.end(), bytes, bytes + count);
-    fifo.pending.insert(fifo.pending.end(), padded - count, 0);
+    fifo.pending.append(bytes, count);
+    fifo.pending.append_fill(padded - count, 0);
     fifo.schedule.push_back(Segment{first, period, last, padded});
 }
 
@@ -496,8 +496,9 @@ void VideoPort::fifo_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& d
     const size_t want = tx.get_data_length();
     const size_t take = std::min(want, f.data.size());
     unsigned char* out = tx.get_data_ptr();
-    std::copy(f.data.begin(), f.data.begin() + take, out);
-    f.data.erase(f.data.begin(), f.data.begin() + take);
+    if (take > 0)  // front() of an empty queue may be null, which memcpy does not take
+        std::memcpy(out, f.data.front(), take);
+    f.data.pop(take);
     if (take < want) {
         // Assumption: reading an empty FIFO returns zeros (the EDMA read too early/much).
         std::memset(out + take, 0, want - take);
@@ -517,7 +518,8 @@ unsigned int VideoPort::fifo_transport_dbg(tlm::tlm_generic_payload& tx) {
     }
     const Fifo& f = fifos_[offset / 8];
     const size_t take = std::min<size_t>(tx.get_data_length(), f.data.size());
-    std::copy(f.data.begin(), f.data.begin() + take, tx.get_data_ptr());
+    if (take > 0)
+        std::memcpy(tx.get_data_ptr(), f.data.front(), take);
     tx.set_response_status(tlm::TLM_OK_RESPONSE);
     return static_cast<unsigned int>(take);
 }

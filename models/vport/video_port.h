@@ -27,6 +27,7 @@
 #include "models/core/peripheral.h"
 #include "models/core/register.h"
 #include "models/tvp5150/bt656_sink.h"
+#include "models/vport/byte_queue.h"
 
 namespace dm642 {
 
@@ -202,8 +203,8 @@ private:
     struct Fifo {
         uint32_t capacity = 0;
         uint32_t threshold = 0;
-        std::deque<uint8_t> data;     // accepted bytes, oldest first
-        std::deque<uint8_t> pending;  // scheduled bytes not yet arrived
+        ByteQueue data;     // accepted bytes, oldest first
+        ByteQueue pending;  // scheduled bytes not yet arrived
         std::deque<Segment> schedule;
         uint64_t accepted = 0;  // total bytes accepted
         uint64_t dropped = 0;

@@ -38,7 +38,9 @@ TEST(HalfScale, TapsSumTo128) {
 
 TEST(HalfScale, MatchesDirectFilterOnRandomAndExtremeLines) {
     std::mt19937 rng(42);
-    for (size_t n : {size_t{720}, size_t{360}, size_t{2}, size_t{5}, size_t{0}}) {
+    // Lengths around the eight-output vector blocks too, so every tail path runs.
+    for (size_t n : {size_t{720}, size_t{360}, size_t{2}, size_t{5}, size_t{0}, size_t{17},
+                     size_t{18}, size_t{19}, size_t{20}, size_t{33}, size_t{34}, size_t{51}}) {
         for (int trial = 0; trial < 20; ++trial) {
             std::vector<uint8_t> in(n);
             for (auto& v : in) {
