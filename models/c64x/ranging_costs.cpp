@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 namespace dm642 {
@@ -523,45 +524,86 @@ const RangingKernelCost* RangingCost::find(const std::string& name) const {
     return nullptr;
 }
 
-std::vector<KernelDesc> describe_ranging(const PipelineWorkload& w, const PipelineParams& p,
-                                         const CostParams& cost) {
+namespace {
+
+void check_workload(const PipelineWorkload& w) {
     check(w.width > 0 && w.height > 0, "width and height must be positive");
     check(w.feature_pixels >= 0 && w.left_searches >= 0 && w.right_searches >= 0 &&
               w.left_matches >= 0 && w.confidence_regions >= 0 && w.valid_after_confidence >= 0 &&
               w.valid_after_lr >= 0,
           "counts must not be negative");
-    std::vector<KernelDesc> out;
-    out.push_back(gaussian_desc(w, cost));
-    out.push_back(prefilter_desc(w, p, cost));
-    out.push_back(sobel_desc(w, cost));
-    out.push_back(features_desc(w, p, cost));
-    // Right matches are not in every workload; the subpixel loop runs per right search that
-    // the check can use, bounded by the searches themselves.
-    const bool lr = p.lr_max_diff >= 0;
-    const int64_t right_matches = std::min(w.right_searches, w.valid_after_confidence);
-    const std::vector<KernelDesc> direct = {
-        match_desc("match_left", w.left_searches, w.left_matches, w, p, cost),
-        match_desc("match_right", w.right_searches, right_matches, w, p, cost)};
-    const std::vector<KernelDesc> running = {
-        match_running_desc("match_left", false, w.left_searches, w.left_matches, w, p, cost),
-        match_running_desc("match_right", true, w.right_searches, right_matches, w, p, cost)};
+}
+
+// The kernels the firmware runs with these parameters, in its order.
+std::vector<const char*> ranging_kernel_names(const PipelineParams& p) {
+    std::vector<const char*> names = {"gaussian", "prefilter", "sobel", "features", "match_left"};
+    if (p.confidence_threshold >= 0)
+        names.push_back("confidence");
+    if (p.lr_max_diff >= 0) {
+        names.push_back("lr_lookup");
+        names.push_back("match_right");
+        names.push_back("left_right");
+    }
+    names.push_back("triangulation");
+    return names;
+}
+
+// One kernel's description; the workload is checked by the caller. nullopt for a name that is
+// not a ranging kernel.
+std::optional<KernelDesc> describe_one(const PipelineWorkload& w, const PipelineParams& p,
+                                       const CostParams& cost, const std::string& name) {
+    if (name == "gaussian")
+        return gaussian_desc(w, cost);
+    if (name == "prefilter")
+        return prefilter_desc(w, p, cost);
+    if (name == "sobel")
+        return sobel_desc(w, cost);
+    if (name == "features")
+        return features_desc(w, p, cost);
+    if (name == "confidence")
+        return confidence_desc(w, p, cost);
+    if (name == "lr_lookup")
+        return lr_lookup_desc(w, cost);
+    if (name == "left_right")
+        return left_right_desc(w, cost);
+    if (name == "triangulation")
+        return triangulation_desc(w, cost);
+    if (name != "match_left" && name != "match_right")
+        return std::nullopt;
     // The choice rests on the left search only: the firmware knows the feature count when
     // matching starts, not yet how many right searches the check will need. The same method
     // then serves the right reference, so a frame charged stage by stage stays consistent.
     const bool use_running =
         cost.sad_method == SadMethod::kRunning ||
-        (cost.sad_method == SadMethod::kAuto && predict_kernel(running[0], cost).total_cycles() <
-                                                    predict_kernel(direct[0], cost).total_cycles());
-    const std::vector<KernelDesc>& match = use_running ? running : direct;
-    out.push_back(match[0]);
-    if (p.confidence_threshold >= 0)
-        out.push_back(confidence_desc(w, p, cost));
-    if (lr) {
-        out.push_back(lr_lookup_desc(w, cost));
-        out.push_back(match[1]);
-        out.push_back(left_right_desc(w, cost));
+        (cost.sad_method == SadMethod::kAuto &&
+         predict_kernel(
+             match_running_desc("match_left", false, w.left_searches, w.left_matches, w, p, cost),
+             cost)
+                 .total_cycles() <
+             predict_kernel(match_desc("match_left", w.left_searches, w.left_matches, w, p, cost),
+                            cost)
+                 .total_cycles());
+    if (name == "match_left") {
+        return use_running ? match_running_desc("match_left", false, w.left_searches,
+                                                w.left_matches, w, p, cost)
+                           : match_desc("match_left", w.left_searches, w.left_matches, w, p, cost);
     }
-    out.push_back(triangulation_desc(w, cost));
+    // Right matches are not in every workload; the subpixel loop runs per right search that
+    // the check can use, bounded by the searches themselves.
+    const int64_t right_matches = std::min(w.right_searches, w.valid_after_confidence);
+    return use_running ? match_running_desc("match_right", true, w.right_searches, right_matches, w,
+                                            p, cost)
+                       : match_desc("match_right", w.right_searches, right_matches, w, p, cost);
+}
+
+}  // namespace
+
+std::vector<KernelDesc> describe_ranging(const PipelineWorkload& w, const PipelineParams& p,
+                                         const CostParams& cost) {
+    check_workload(w);
+    std::vector<KernelDesc> out;
+    for (const char* name : ranging_kernel_names(p))
+        out.push_back(*describe_one(w, p, cost, name));
     return out;
 }
 
@@ -602,11 +644,11 @@ std::optional<RangingKernelCost> predict_ranging_kernel(const PipelineWorkload& 
                                                         const PipelineParams& p,
                                                         const CostParams& cost,
                                                         const std::string& name) {
-    for (const KernelDesc& k : describe_ranging(w, p, cost)) {
-        if (k.name == name)
-            return ranging_kernel_cost(k, w, cost);
-    }
-    return std::nullopt;
+    check_workload(w);
+    const std::vector<const char*> names = ranging_kernel_names(p);
+    if (std::find(names.begin(), names.end(), name) == names.end())
+        return std::nullopt;
+    return ranging_kernel_cost(*describe_one(w, p, cost, name), w, cost);
 }
 
 PipelineWorkload synthetic_workload(const PipelineParams& p, int width, int height,
