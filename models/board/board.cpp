@@ -131,6 +131,8 @@ Board::Board(sc_core::sc_module_name name, const Config& config, const Options& 
     map(RegionId::kSdramCe0, sdram_bytes, emif_->data);
 
     wire_events();
+    transport_id_ = new MasterIdExtension;
+    transport_tx_.set_extension(transport_id_);
 }
 
 Board::~Board() = default;
@@ -210,14 +212,23 @@ unsigned Board::debug_write(uint64_t address, const void* data, unsigned length,
 tlm::tlm_response_status Board::transport(tlm::tlm_command cmd, uint64_t address, void* data,
                                           unsigned length, sc_core::sc_time& delay,
                                           MasterKind master) {
-    tlm::tlm_generic_payload tx;
-    prepare_payload(tx, cmd, address, data, length);
-    MasterIdExtension id;
-    id.kind = master;
-    tx.set_extension(&id);
-    debug_port->b_transport(tx, delay);
-    tx.clear_extension(&id);
-    return tx.get_response_status();
+    if (transport_busy_) {
+        tlm::tlm_generic_payload tx;
+        prepare_payload(tx, cmd, address, data, length);
+        MasterIdExtension id;
+        id.kind = master;
+        tx.set_extension(&id);
+        debug_port->b_transport(tx, delay);
+        tx.clear_extension(&id);
+        return tx.get_response_status();
+    }
+    transport_busy_ = true;
+    prepare_payload(transport_tx_, cmd, address, data, length);
+    *transport_id_ = MasterIdExtension{};
+    transport_id_->kind = master;
+    debug_port->b_transport(transport_tx_, delay);
+    transport_busy_ = false;
+    return transport_tx_.get_response_status();
 }
 
 }  // namespace dm642

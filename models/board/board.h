@@ -173,6 +173,11 @@ private:
     std::unique_ptr<Os> os_;
     std::unique_ptr<EmifTrafficMaster> traffic_;
     std::unique_ptr<FaultInjector> faults_;
+    // transport()'s payload, reused: the firmware's line fills call it ~200 000 times a run.
+    // A nested call (a target that calls back into the board) takes a local payload instead.
+    tlm::tlm_generic_payload transport_tx_;
+    MasterIdExtension* transport_id_ = nullptr;  // owned (and freed) by transport_tx_
+    bool transport_busy_ = false;
     std::vector<MappedRegion> mapped_;
     unsigned next_target_ = 0;
 };

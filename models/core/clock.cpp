@@ -25,31 +25,18 @@ ClockDomain::ClockDomain(std::string name, uint64_t frequency_hz)
     max_fast_ps_ = kMax / den_;
 }
 
-uint64_t ClockDomain::ps_of_cycle(uint64_t cycles) const {
-    // Rounded up: the first picosecond at or after the true edge, so cycle_at() inverts it.
-    if (cycles <= max_fast_cycles_)
-        return (cycles * num_ + den_ - 1) / den_;
+uint64_t ClockDomain::ps_of_cycle_wide(uint64_t cycles) const {
     const u128 ps = (static_cast<u128>(cycles) * kPsPerSecond + frequency_hz_ - 1) / frequency_hz_;
     return static_cast<uint64_t>(ps);
 }
 
-sc_core::sc_time ClockDomain::time_of_cycle(uint64_t cycles) const {
-    return from_ps(ps_of_cycle(cycles));
-}
-
-uint64_t ClockDomain::cycle_at(const sc_core::sc_time& t) const {
-    const uint64_t ps = to_ps(t);
-    if (ps <= max_fast_ps_)
-        return ps * den_ / num_;
+uint64_t ClockDomain::cycle_at_wide(uint64_t ps) const {
     const u128 cycles = static_cast<u128>(ps) * frequency_hz_ / kPsPerSecond;
     return static_cast<uint64_t>(cycles);
 }
 
-uint64_t ClockDomain::next_cycle_at_or_after(const sc_core::sc_time& t) const {
-    uint64_t c = cycle_at(t);
-    if (ps_of_cycle(c) < to_ps(t))
-        ++c;
-    return c;
+sc_core::sc_time ClockDomain::time_of_cycle(uint64_t cycles) const {
+    return from_ps(ps_of_cycle(cycles));
 }
 
 sc_core::sc_time ClockDomain::delay_for(const sc_core::sc_time& now, uint64_t cycles) const {

@@ -21,9 +21,15 @@ public:
     // Time (from t = 0) at which cycle number `cycles` begins: ceil(cycles * 1e12 / f) ps.
     sc_core::sc_time time_of_cycle(uint64_t cycles) const;
     // Index of the cycle that is running at time t (floor).
-    uint64_t cycle_at(const sc_core::sc_time& t) const;
+    uint64_t cycle_at(const sc_core::sc_time& t) const {
+        const uint64_t ps = t.value();  // the platform runs at 1 ps resolution
+        return ps <= max_fast_ps_ ? ps * den_ / num_ : cycle_at_wide(ps);
+    }
     // First cycle boundary at or after t.
-    uint64_t next_cycle_at_or_after(const sc_core::sc_time& t) const;
+    uint64_t next_cycle_at_or_after(const sc_core::sc_time& t) const {
+        const uint64_t c = cycle_at(t);
+        return ps_of_cycle(c) < t.value() ? c + 1 : c;
+    }
     // Delay from `now` until `cycles` full cycles after the next cycle boundary at or after now.
     // Models use this to wait for "N cycles from here" without drift.
     sc_core::sc_time delay_for(const sc_core::sc_time& now, uint64_t cycles) const;
@@ -33,12 +39,21 @@ public:
 private:
     std::string name_;
     uint64_t frequency_hz_;
+    // Picoseconds of time_of_cycle(cycles), without building an sc_time; rounded up, the
+    // first picosecond at or after the true edge, so cycle_at() inverts it. Inline: the
+    // models convert several times per transaction.
+    uint64_t ps_of_cycle(uint64_t cycles) const {
+        return cycles <= max_fast_cycles_ ? (cycles * num_ + den_ - 1) / den_
+                                          : ps_of_cycle_wide(cycles);
+    }
+    // The same in 128-bit arithmetic, beyond the 64-bit range of the fast forms.
+    uint64_t ps_of_cycle_wide(uint64_t cycles) const;
+    uint64_t cycle_at_wide(uint64_t ps) const;
+
     // 1e12 / f as the reduced fraction num_ / den_: every model converts cycles and times
     // several times per transaction, and with the fraction reduced the products fit 64 bits
     // for any realistic run (the 128-bit path remains for the rest), which avoids a 128-bit
     // division per conversion. Results are identical either way.
-    // Picoseconds of time_of_cycle(cycles), without building an sc_time.
-    uint64_t ps_of_cycle(uint64_t cycles) const;
 
     uint64_t num_ = 0;
     uint64_t den_ = 1;
