@@ -19,12 +19,18 @@ function(dm642_add_gtest name)
     target_compile_definitions(${name} PRIVATE DM642_TEST_DATA="${DM642_TEST_DATA}"
                                                DM642_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     dm642_target(${name})
-    # The unit tier (tests/unit) carries the label "unit" and joins the target unit_tests, so
-    # CI's sanitizer stage can build and run it alone (tb/scripts/asan.sh ci).
+    # The unit tier (tests/unit) carries the label "unit" and joins the target unit_tests, the
+    # model tier (tests/models) the label "models" and the target model_tests, so CI's
+    # sanitizer stage can build and run those two without the system tier
+    # (tb/scripts/asan.sh ci).
     if(CMAKE_CURRENT_SOURCE_DIR MATCHES "/tests/unit/")
         set_property(GLOBAL APPEND PROPERTY DM642_UNIT_TEST_TARGETS ${name})
         gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
                              PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS unit)
+    elseif(CMAKE_CURRENT_SOURCE_DIR MATCHES "/tests/models/")
+        set_property(GLOBAL APPEND PROPERTY DM642_MODEL_TEST_TARGETS ${name})
+        gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                             PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS models)
     else()
         gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
     endif()
@@ -43,6 +49,9 @@ endforeach()
 get_property(dm642_unit_test_targets GLOBAL PROPERTY DM642_UNIT_TEST_TARGETS)
 add_custom_target(unit_tests)
 add_dependencies(unit_tests ${dm642_unit_test_targets})
+get_property(dm642_model_test_targets GLOBAL PROPERTY DM642_MODEL_TEST_TARGETS)
+add_custom_target(model_tests)
+add_dependencies(model_tests ${dm642_model_test_targets})
 
 # Repository hygiene: every C++ file is formatted, and docs/parameters.md matches the code.
 add_test(NAME style.clang_format COMMAND ${PROJECT_SOURCE_DIR}/tb/scripts/check-format.sh)

@@ -4,9 +4,11 @@
 #   full  every test of the suite (soak excluded, as in the release preset)
 #   ci    (default) the subset CI runs, to keep the whole CI under 30 minutes on 2 cores:
 #         the unit tier (tests/unit: kernels, parsers, scenario loader, fuzz replays, cost
-#         model, compare, sweep design, trace writers), built alone (target unit_tests) and run
-#         by label. The whole asan build alone took over 20 minutes on 2 cores, so the model
-#         and system tiers run under ASan only with `full` (docs/reliability.md).
+#         model, compare, sweep design, trace writers) and the model tier (tests/models: every
+#         SystemC model and the firmware on the assembled board), built alone (targets
+#         unit_tests, model_tests) and run by label. The system tier (dm642tb end to end)
+#         needs the whole build, which does not fit beside the release build in CI's budget,
+#         so it runs under ASan with `full` (docs/reliability.md has the times).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 mode=${1:-ci}
@@ -19,8 +21,8 @@ case "$mode" in
         ctest --preset asan
         ;;
     ci)
-        cmake --build --preset asan --target unit_tests
-        ctest --preset asan -L unit
+        cmake --build --preset asan --target unit_tests model_tests
+        ctest --preset asan -L "^(unit|models)$"
         ;;
     *) echo "asan.sh: expected full or ci, got '$mode'" >&2; exit 2 ;;
 esac
