@@ -205,6 +205,13 @@ struct PartsBench : Bench {
             "task_thread");
         sc_core::sc_start(cpu.time_of_cycle(1400));  // before the third TINT0 (1440)
     }
+    // The 300 CPU / 200 stall / 500 CPU work with both handlers' 100 cycles added.
+    void expect_split_work_booked() const {
+        EXPECT_EQ(finish, cpu.time_of_cycle(1000 + 2 * 100)) << "two handlers' cycles added";
+        EXPECT_EQ(task.stats().cpu_cycles, 800u);
+        EXPECT_EQ(task.stats().stall_cycles, 200u);
+        EXPECT_EQ(task.stats().preemptions, 2u);
+    }
 };
 
 TEST(CpuConsumeParts, PartsTimeAndBookLikeSeparateConsumes) {
@@ -213,10 +220,7 @@ TEST(CpuConsumeParts, PartsTimeAndBookLikeSeparateConsumes) {
         b.core.consume(b.task, {CycleSpan{300, CycleKind::kCpu}, CycleSpan{200, CycleKind::kStall},
                                 CycleSpan{500, CycleKind::kCpu}});
     });
-    EXPECT_EQ(b.finish, b.cpu.time_of_cycle(1000 + 2 * 100)) << "two handlers' cycles added";
-    EXPECT_EQ(b.task.stats().cpu_cycles, 800u);
-    EXPECT_EQ(b.task.stats().stall_cycles, 200u);
-    EXPECT_EQ(b.task.stats().preemptions, 2u);
+    b.expect_split_work_booked();
 }
 
 TEST(CpuConsumeParts, SeparateConsumesGiveTheSameFinish) {
@@ -226,10 +230,7 @@ TEST(CpuConsumeParts, SeparateConsumesGiveTheSameFinish) {
         b.core.consume(b.task, 200, CycleKind::kStall);
         b.core.consume(b.task, 500, CycleKind::kCpu);
     });
-    EXPECT_EQ(b.finish, b.cpu.time_of_cycle(1000 + 2 * 100));
-    EXPECT_EQ(b.task.stats().cpu_cycles, 800u);
-    EXPECT_EQ(b.task.stats().stall_cycles, 200u);
-    EXPECT_EQ(b.task.stats().preemptions, 2u);
+    b.expect_split_work_booked();
 }
 
 TEST(CpuConsumeParts, EmptyPartsAreSkippedAndBookingFollowsTheOrder) {
