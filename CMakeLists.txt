@@ -16,6 +16,8 @@ option(DM642_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(DM642_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(DM642_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DM642_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+set(DM642_TEST_COMPILE_OPTIONS "" CACHE STRING
+    "Extra compile options for the test code only (the asan preset: -O0)")
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 include(Dm642Warnings)

@@ -7,6 +7,11 @@ add_library(dm642_test_main STATIC support/systemc_test_main.cpp)
 target_link_libraries(dm642_test_main PUBLIC dm642_systemc GTest::gtest GTest::gmock)
 target_include_directories(dm642_test_main PUBLIC ${PROJECT_SOURCE_DIR})
 dm642_target(dm642_test_main)
+# Sanitizer builds compile the test code itself at -O0 (DM642_TEST_COMPILE_OPTIONS): gtest's
+# and nlohmann/json's expansions instrumented at -O1 cost more build time than the tests take
+# to run, and build time decides what fits in CI (docs/reliability.md "Sanitizers"). The
+# models, kernels and testbench under test keep the preset's optimisation.
+target_compile_options(dm642_test_main PUBLIC ${DM642_TEST_COMPILE_OPTIONS})
 
 # dm642_add_gtest(NAME SOURCES a.cpp b.cpp LIBS lib... [TIMEOUT s])
 function(dm642_add_gtest name)
