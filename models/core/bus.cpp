@@ -12,6 +12,11 @@ Bus::Bus(sc_core::sc_module_name name) : sc_core::sc_module(name), in("in"), out
     out.register_invalidate_direct_mem_ptr(this, &Bus::invalidate_direct_mem_ptr);
 }
 
+std::vector<size_t>::const_iterator Bus::first_above(uint64_t address) const {
+    return std::upper_bound(by_base_.begin(), by_base_.end(), address,
+                            [this](uint64_t a, size_t i) { return a < map_[i].base; });
+}
+
 void Bus::map(uint64_t base, uint64_t size, unsigned target_index, std::string target_name) {
     for (const Mapping& m : map_) {
         if (base < m.base + m.size && m.base < base + size) {
@@ -20,9 +25,7 @@ void Bus::map(uint64_t base, uint64_t size, unsigned target_index, std::string t
         }
     }
     map_.push_back({base, size, target_index, std::move(target_name)});
-    const auto at = std::upper_bound(by_base_.begin(), by_base_.end(), base,
-                                     [this](uint64_t b, size_t i) { return b < map_[i].base; });
-    by_base_.insert(at, map_.size() - 1);
+    by_base_.insert(first_above(base), map_.size() - 1);
 }
 
 const Bus::Mapping* Bus::decode(uint64_t address) const {
@@ -33,8 +36,7 @@ const Bus::Mapping* Bus::decode(uint64_t address) const {
             return &m;
     }
     // The last mapping whose base is <= address is the only candidate.
-    const auto after = std::upper_bound(by_base_.begin(), by_base_.end(), address,
-                                        [this](uint64_t a, size_t i) { return a < map_[i].base; });
+    const auto after = first_above(address);
     if (after != by_base_.begin()) {
         const size_t i = *(after - 1);
         const Mapping& m = map_[i];

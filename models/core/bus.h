@@ -47,6 +47,8 @@ private:
     // Indices into map_ by ascending base, for a binary search on a miss of last_hit_: the
     // EDMA alternates between a video-port FIFO and SDRAM, so half its decodes miss.
     std::vector<size_t> by_base_;
+    // The first entry of by_base_ whose mapping starts above `address`.
+    std::vector<size_t>::const_iterator first_above(uint64_t address) const;
     // Index of the last mapping hit: a master's transactions come in runs to one target
     // (line fills, CPU accesses), so most decodes end at the first comparison.
     mutable size_t last_hit_ = 0;

@@ -1,6 +1,8 @@
 // A FIFO of bytes in one contiguous buffer: appends and removals from the front by the block,
-// at memcpy speed. The video port's capture FIFOs move a line or a burst at a time, which a
-// std::deque<uint8_t> did element by element.
+// and the bytes of a burst readable in place through front(). The video port's capture FIFOs
+// move a line or a burst at a time. (Against the std::deque<uint8_t> it replaced, callgrind
+// showed almost no gain: libstdc++ copies deque segments in blocks too; the gain is the one
+// contiguous pointer.)
 #pragma once
 
 #include <cstddef>

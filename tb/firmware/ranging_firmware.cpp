@@ -227,6 +227,7 @@ void RangingFirmware::charge(TaskContext& ctx, const PipelineWorkload& work, con
         // between, so they share one wait: the fills are still issued at the end of each
         // slice's computation, as with one wait per part, at a third of the scheduler cost.
         charged.stall_cycles = 0;
+        const LineFillWindow window = line_fill_window(result);
         uint64_t fill_stall = 0;
         for (uint64_t i = 0; i < slices; ++i) {
             const uint64_t l1d = share(mem.l1d_stall_cycles, i);
@@ -234,7 +235,7 @@ void RangingFirmware::charge(TaskContext& ctx, const PipelineWorkload& work, con
                          CycleSpan{share(k->cost.cpu_cycles, i), CycleKind::kCpu},
                          CycleSpan{l1d, CycleKind::kStall}});
             const uint64_t fills = share(mem.l2_misses, i);
-            fill_stall = issue_line_fills(ctx, fills, result);
+            fill_stall = issue_line_fills(ctx, fills, window);
             charged.stall_cycles += static_cast<int64_t>(l1d + fill_stall);
             charged.line_fills += static_cast<int64_t>(fills);
         }
@@ -245,20 +246,25 @@ void RangingFirmware::charge(TaskContext& ctx, const PipelineWorkload& work, con
     result.kernels.push_back(std::move(charged));
 }
 
-uint64_t RangingFirmware::issue_line_fills(TaskContext& ctx, uint64_t count,
-                                           const FrameResult& pair) {
+RangingFirmware::LineFillWindow RangingFirmware::line_fill_window(const FrameResult& pair) const {
     // Lines walk the owned pair's Y buffers, left then right, in address order (the streaming
     // pattern the cost model assumed), so the SDRAM sees the row hits and misses of a real
     // sequential read.
-    std::array<uint32_t, kCameras> base{};
+    LineFillWindow window;
     uint32_t field_bytes = 0;
     for (const CaptureFifoPlan& f : plan_.fifos) {
         if (f.component == 0 && f.port < kCameras) {
-            base[f.port] = f.buffers.at(pair.buffer[f.port]);
+            window.base[f.port] = f.buffers.at(pair.buffer[f.port]);
             field_bytes = f.field_bytes;
         }
     }
-    const uint64_t lines_per_field = std::max<uint64_t>(1, field_bytes / kLineFillBytes);
+    window.lines_per_field = std::max<uint64_t>(1, field_bytes / kLineFillBytes);
+    return window;
+}
+
+uint64_t RangingFirmware::issue_line_fills(TaskContext& ctx, uint64_t count,
+                                           const LineFillWindow& window) {
+    const uint64_t lines_per_field = window.lines_per_field;
     // Back-to-back fills of adjacent lines go out as one read: the EMIF splits an access at
     // burst boundaries and serves the chunks back to back, exactly as it serves the separate
     // fills (each arriving at the previous one's end), as long as every line boundary is a
@@ -282,7 +288,8 @@ uint64_t RangingFirmware::issue_line_fills(TaskContext& ctx, uint64_t count,
     };
     for (uint64_t i = 0; i < count; ++i) {
         const uint64_t n = fill_cursor_++ % (kCameras * lines_per_field);
-        const uint64_t address = base[n / lines_per_field] + (n % lines_per_field) * kLineFillBytes;
+        const uint64_t address =
+            window.base[n / lines_per_field] + (n % lines_per_field) * kLineFillBytes;
         const bool extends =
             lines_merge && run_lines > 0 && address == run_address + run_lines * kLineFillBytes;
         if (!extends) {

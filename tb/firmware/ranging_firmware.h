@@ -149,9 +149,15 @@ private:
     void range_pair(TaskContext& ctx, uint64_t pair, uint64_t dropped);
     void charge(TaskContext& ctx, const PipelineWorkload& work, const char* kernel,
                 FrameResult& result);
-    // Reads `count` L2 lines of the pair through the EMIF as the L2 controller would; returns
+    // Where a pair's line fills stream from: the owned Y buffer of each camera.
+    struct LineFillWindow {
+        std::array<uint32_t, kCameras> base{};
+        uint64_t lines_per_field = 1;
+    };
+    LineFillWindow line_fill_window(const FrameResult& pair) const;
+    // Reads `count` L2 lines of the window through the EMIF as the L2 controller would; returns
     // the stall cycles they cost the task, which the caller then spends.
-    uint64_t issue_line_fills(TaskContext& ctx, uint64_t count, const FrameResult& pair);
+    uint64_t issue_line_fills(TaskContext& ctx, uint64_t count, const LineFillWindow& window);
     cv::Mat read_field(TaskContext& ctx, unsigned camera, unsigned buffer);
     void on_tr(const EdmaTrRecord& record);
     uint64_t hwi_cycles() const;
