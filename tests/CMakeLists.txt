@@ -7,10 +7,11 @@ add_library(dm642_test_main STATIC support/systemc_test_main.cpp)
 target_link_libraries(dm642_test_main PUBLIC dm642_systemc GTest::gtest GTest::gmock)
 target_include_directories(dm642_test_main PUBLIC ${PROJECT_SOURCE_DIR})
 dm642_target(dm642_test_main)
-# Sanitizer builds compile the test code itself at -O0 (DM642_TEST_COMPILE_OPTIONS): gtest's
-# and nlohmann/json's expansions instrumented at -O1 cost more build time than the tests take
-# to run, and build time decides what fits in CI (docs/reliability.md "Sanitizers"). The
-# models, kernels and testbench under test keep the preset's optimisation.
+# The presets compile the test code itself at -O0 (DM642_TEST_COMPILE_OPTIONS): optimising
+# gtest's and nlohmann/json's expansions (and instrumenting them, under the sanitizers) costs
+# more build time than the tests take to run, and build time decides what fits in CI
+# (docs/reliability.md "Sanitizers"). The models, kernels and testbench under test keep the
+# preset's optimisation.
 target_compile_options(dm642_test_main PUBLIC ${DM642_TEST_COMPILE_OPTIONS})
 
 # dm642_add_gtest(NAME SOURCES a.cpp b.cpp LIBS lib... [TIMEOUT s])
@@ -25,9 +26,8 @@ function(dm642_add_gtest name)
                                                DM642_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     dm642_target(${name})
     # The unit tier (tests/unit) carries the label "unit" and joins the target unit_tests, the
-    # model tier (tests/models) the label "models" and the target model_tests, so CI's
-    # sanitizer stage can build and run those two without the system tier
-    # (tb/scripts/asan.sh ci).
+    # model tier (tests/models) the label "models" and the target model_tests, so those two
+    # build and run without the system tier (tb/scripts/asan.sh models).
     if(CMAKE_CURRENT_SOURCE_DIR MATCHES "/tests/unit/")
         set_property(GLOBAL APPEND PROPERTY DM642_UNIT_TEST_TARGETS ${name})
         gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
