@@ -18,6 +18,8 @@ option(DM642_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(DM642_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 set(DM642_TEST_COMPILE_OPTIONS "" CACHE STRING
     "Extra compile options for the test code only (the asan preset: -O0)")
+set(DM642_TB_COLD_COMPILE_OPTIONS "" CACHE STRING
+    "Extra compile options for the testbench's set-up and reporting code (the asan preset: -O0)")
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 include(Dm642Warnings)
