@@ -5,6 +5,7 @@
 
 #include "kernels/errors.h"
 #include "kernels/yaml_reader.h"
+#include "models/core/sanitizer_stack.h"
 #include "tb/cli/commands.h"
 
 // libsystemc's own main() references sc_main, so a binary that links the kernel must define
@@ -16,6 +17,10 @@ extern "C" int sc_main(int, char**) {
 
 int main(int argc, char** argv) {
     using namespace dm642::cli;
+    // On every return, after `run`'s simulation has ended its threads (sanitizer_stack.h).
+    struct RestoreAsanStackOnReturn {
+        ~RestoreAsanStackOnReturn() { dm642::restore_main_stack_for_asan(); }
+    } restore_asan_stack;
     CLI::App app{"dm642tb - virtual DM642 stereo range-finding testbench"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "dm642tb 0.1.0");

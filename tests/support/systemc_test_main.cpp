@@ -5,32 +5,9 @@
 
 #include <systemc>
 
-#if defined(__SANITIZE_ADDRESS__)
-#include <pthread.h>
-#include <sanitizer/common_interface_defs.h>
-#endif
+#include "models/core/sanitizer_stack.h"
 
 namespace {
-
-// SystemC 2.3.4 tells ASan about every coroutine switch except the one away from a thread
-// that has ended (sc_cor_pkg_qt::abort), so after such a thread ASan keeps that thread's
-// unmapped stack as the current one and LeakSanitizer's exit scan faults on it ("Tracer
-// caught signal 11"; accellera-official/systemc#27). Back on the main stack after the
-// simulation, this hands ASan the real bounds again.
-void restore_main_stack_for_asan() {
-#if defined(__SANITIZE_ADDRESS__)
-    pthread_attr_t attr;
-    if (pthread_getattr_np(pthread_self(), &attr) != 0)
-        return;
-    void* bottom = nullptr;
-    size_t size = 0;
-    if (pthread_attr_getstack(&attr, &bottom, &size) == 0) {
-        __sanitizer_start_switch_fiber(nullptr, bottom, size);
-        __sanitizer_finish_switch_fiber(nullptr, nullptr, nullptr);
-    }
-    pthread_attr_destroy(&attr);
-#endif
-}
 
 void report_to_gtest(const sc_core::sc_report& report, const sc_core::sc_actions& actions) {
     const sc_core::sc_severity severity = report.get_severity();
@@ -55,6 +32,6 @@ int main(int argc, char** argv) {
     // Copyright banner off: tests compare output in places.
     setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 1);
     const int status = sc_core::sc_elab_and_sim(argc, argv);
-    restore_main_stack_for_asan();
+    dm642::restore_main_stack_for_asan();
     return status;
 }
