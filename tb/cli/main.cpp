@@ -5,6 +5,7 @@
 
 #include "kernels/errors.h"
 #include "kernels/yaml_reader.h"
+#include "models/core/host_allocator.h"
 #include "models/core/sanitizer_stack.h"
 #include "tb/cli/commands.h"
 
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
     struct RestoreAsanStackOnReturn {
         ~RestoreAsanStackOnReturn() { dm642::restore_main_stack_for_asan(); }
     } restore_asan_stack;
+    dm642::keep_freed_memory_for_reuse();
     CLI::App app{"dm642tb - virtual DM642 stereo range-finding testbench"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "dm642tb 0.1.0");

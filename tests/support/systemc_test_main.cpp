@@ -5,6 +5,7 @@
 
 #include <systemc>
 
+#include "models/core/host_allocator.h"
 #include "models/core/sanitizer_stack.h"
 
 namespace {
@@ -28,6 +29,8 @@ int sc_main(int, char**) {
 
 int main(int argc, char** argv) {
     ::testing::InitGoogleTest(&argc, argv);
+    // The allocator policy of dm642tb, so in-process runs cost what the binary's do.
+    dm642::keep_freed_memory_for_reuse();
     sc_core::sc_report_handler::set_handler(report_to_gtest);
     // Copyright banner off: tests compare output in places.
     setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 1);
