@@ -14,6 +14,13 @@ a few repetitions each, and prints medians from report.json `host` (see docs/per
 
 Usage: tests/bench/sim_speed.py [--bin build/release/bin/dm642tb]
        [--scenario traces/default/scenario.yaml] [--frames 25,100,400] [--reps 3]
+       [--baseline-bin OLD_dm642tb]
+
+With --baseline-bin, each run of --bin is paired with a run of the baseline binary right
+before it (same size, same repetition), so both meet the same machine state; it prints both
+tables and, per size, the median over the pairs of new/baseline simulation CPU time. On
+these VMs, which drift between a fast and a slow state, that paired ratio is the comparison
+to quote, not the difference of two medians.
 """
 import argparse
 import json
@@ -82,29 +89,9 @@ def fmt(v, spec):
     return "-" if v is None else format(v, spec)
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--bin", default=os.path.join(ROOT, "build/release/bin/dm642tb"))
-    ap.add_argument("--scenario", default=os.path.join(ROOT, "traces/default/scenario.yaml"))
-    ap.add_argument("--frames", default="25,100,400")
-    ap.add_argument("--reps", type=int, default=3)
-    args = ap.parse_args()
-    counts = [int(x) for x in args.frames.split(",")]
-    results = {}
-    tmp_paths = []
-    try:
-        scenarios = {n: scenario_for(args.scenario, n, tmp_paths) for n in counts}
-        with tempfile.TemporaryDirectory(prefix="sim_speed.") as tmp:
-            # Interleave the sizes so a change in machine load hits all of them alike.
-            for rep in range(args.reps):
-                for n in counts:
-                    row = run_once(args.bin, scenarios[n], n, os.path.join(tmp, f"{n}_{rep}"))
-                    results.setdefault(n, []).append(row)
-    finally:
-        for path in tmp_paths:
-            os.remove(path)
-    print(f"binary {args.bin}, scenario {os.path.relpath(args.scenario, ROOT)}, "
-          f"{args.reps} repetitions, medians")
+def print_table(binary, scenario, reps, counts, results):
+    print(f"binary {binary}, scenario {os.path.relpath(scenario, ROOT)}, "
+          f"{reps} repetitions, medians")
     print("frames ranged sim_s  cpu_s  sim/cpu sim/wall delta/s  kernel_ms platform_ms "
           "overhead process_cpu_s rss_mb")
     for n in counts:
@@ -116,6 +103,38 @@ def main():
               f"{fmt(median(rows, 'kernel_ms'), '9.2f')} {fmt(median(rows, 'platform_ms'), '11.2f')} "
               f"{'-' if ov is None else format(100 * ov, '7.0f') + '%'} "
               f"{median(rows, 'process_cpu_s'):13.3f} {median(rows, 'rss_mb'):6.1f}")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--bin", default=os.path.join(ROOT, "build/release/bin/dm642tb"))
+    ap.add_argument("--scenario", default=os.path.join(ROOT, "traces/default/scenario.yaml"))
+    ap.add_argument("--frames", default="25,100,400")
+    ap.add_argument("--reps", type=int, default=3)
+    ap.add_argument("--baseline-bin", default=None,
+                    help="a second dm642tb, run right before each run of --bin")
+    args = ap.parse_args()
+    counts = [int(x) for x in args.frames.split(",")]
+    results = {}
+    baseline = {}
+    tmp_paths = []
+    try:
+        scenarios = {n: scenario_for(args.scenario, n, tmp_paths) for n in counts}
+        with tempfile.TemporaryDirectory(prefix="sim_speed.") as tmp:
+            # Interleave the sizes so a change in machine load hits all of them alike.
+            for rep in range(args.reps):
+                for n in counts:
+                    if args.baseline_bin:
+                        row = run_once(args.baseline_bin, scenarios[n], n,
+                                       os.path.join(tmp, f"base_{n}_{rep}"))
+                        baseline.setdefault(n, []).append(row)
+                    row = run_once(args.bin, scenarios[n], n, os.path.join(tmp, f"{n}_{rep}"))
+                    results.setdefault(n, []).append(row)
+                print(f"sim_speed: repetition {rep + 1} of {args.reps} done", file=sys.stderr)
+    finally:
+        for path in tmp_paths:
+            os.remove(path)
+    print_table(args.bin, args.scenario, args.reps, counts, results)
     # Scaling: CPU per simulated second should not grow with the run (linear cost), and the
     # peak RSS should stay flat.
     first, last = counts[0], counts[-1]
@@ -127,6 +146,17 @@ def main():
         print(f"scaling {first}->{last} frames: cpu per simulated s {c0 / s0:.3f} -> {c1 / s1:.3f} "
               f"(ratio {c1 / s1 / (c0 / s0):.2f}; 1.00 = linear), peak RSS "
               f"{median(results[first], 'rss_mb'):.1f} -> {median(results[last], 'rss_mb'):.1f} MB")
+    if args.baseline_bin:
+        print()
+        print_table(args.baseline_bin, args.scenario, args.reps, counts, baseline)
+        print()
+        for n in counts:
+            ratios = [new["cpu_s"] / old["cpu_s"] for new, old in zip(results[n], baseline[n])
+                      if new.get("cpu_s") and old.get("cpu_s")]
+            if ratios:
+                print(f"{n} frames: simulation CPU new / baseline, median of {len(ratios)} "
+                      f"pairs {statistics.median(ratios):.3f} (pairs {min(ratios):.3f} .. "
+                      f"{max(ratios):.3f})")
 
 
 if __name__ == "__main__":
