@@ -621,7 +621,10 @@ struct Geometry16 {
     bool subpixel;
 };
 
-#define DM642_AVX2 __attribute__((target("avx2")))
+// POPCNT with AVX2: the lane counts use __builtin_popcount, which without it is a libgcc call
+// (__popcountdi2, ~0.8% of a pipeline call's instructions). Every AVX2 CPU has POPCNT;
+// use_avx2() checks both anyway.
+#define DM642_AVX2 __attribute__((target("avx2,popcnt")))
 DM642_AVX2 inline __m256i set16(int value) {
     return _mm256_set1_epi16(static_cast<int16_t>(value));
 }
@@ -946,7 +949,7 @@ std::atomic<int>& avx2_override() {
 
 bool use_avx2() {
     const int forced = avx2_override().load(std::memory_order_relaxed);
-    static const bool has = __builtin_cpu_supports("avx2");
+    static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt");
     return has && forced != 0;
 }
 #endif

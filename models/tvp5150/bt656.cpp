@@ -1,6 +1,7 @@
 #include "models/tvp5150/bt656.h"
 
 #include <algorithm>
+#include <array>
 #include <bitset>
 #include <cstring>
 #include <stdexcept>
@@ -39,7 +40,10 @@ uint8_t encode_xy(bool f, bool v, bool h) {
                                 p0);
 }
 
-XyDecode decode_xy(uint8_t xy) {
+namespace {
+
+// The nearest code word by Hamming distance, searched over the eight words.
+XyDecode search_xy(uint8_t xy) {
     XyDecode best;
     int best_distance = 9;
     for (unsigned fvh = 0; fvh < 8; ++fvh) {
@@ -58,6 +62,20 @@ XyDecode decode_xy(uint8_t xy) {
                   : best_distance == 1 ? CodeStatus::kCorrected
                                        : CodeStatus::kUncorrectable;
     return best;
+}
+
+}  // namespace
+
+XyDecode decode_xy(uint8_t xy) {
+    // Every line carries two timing codes, so the search ran ~250 000 times per 25-frame run;
+    // its answers for all 256 words fit in a table built once.
+    static const std::array<XyDecode, 256> table = [] {
+        std::array<XyDecode, 256> t{};
+        for (unsigned w = 0; w < 256; ++w)
+            t[w] = search_xy(static_cast<uint8_t>(w));
+        return t;
+    }();
+    return table[xy];
 }
 
 Frame422 make_frame(uint8_t luma, uint8_t chroma) {
