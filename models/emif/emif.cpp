@@ -207,16 +207,17 @@ BurstCompletion Emif::serve(const BurstRequest& request, uint64_t arrival_cycle)
             storage_.write(request.offset, request.data, request.bytes);
         }
     }
-    account(c);
+    account(request.master, request.is_read, request.bytes, arrival_cycle, c.sdram);
     return c;
 }
 
-void Emif::account(const BurstCompletion& c) {
-    EmifMasterStats& s = stats_[static_cast<size_t>(c.request.master)];
+void Emif::account(MasterKind master, bool is_read, uint32_t bytes, uint64_t arrival_cycle,
+                   const SdramBurst& burst) {
+    EmifMasterStats& s = stats_[static_cast<size_t>(master)];
     ++s.bursts;
-    (c.request.is_read ? s.bytes_read : s.bytes_written) += c.request.bytes;
-    s.busy_cycles += c.end_cycle - c.start_cycle;
-    const uint64_t latency = c.end_cycle - c.arrival_cycle;
+    (is_read ? s.bytes_read : s.bytes_written) += bytes;
+    s.busy_cycles += burst.end_cycle - burst.start_cycle;
+    const uint64_t latency = burst.end_cycle - arrival_cycle;
     s.latency_sum_cycles += latency;
     s.latency_max_cycles = std::max(s.latency_max_cycles, latency);
 }
@@ -298,27 +299,23 @@ void Emif::transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay) {
         return;
     const sc_core::sc_time now = sc_core::sc_time_stamp();
     const uint64_t arrival = eclk_.next_cycle_at_or_after(now + delay);
-    const MasterIdExtension* ext = nullptr;
-    tx.get_extension(ext);
-    BurstRequest request;
-    request.master = master;
-    request.priority = ext ? ext->priority : 0;
-    request.channel = ext ? ext->channel : 0;
-    request.is_read = tx.is_read();
+    const bool is_read = tx.is_read();
     // Split at burst-size boundaries: a cache line fill is one burst, a long CPU copy many.
+    // The data moved above (storage_.execute), so each chunk is timed and counted only, as
+    // serve() would for a timing-only request, without building its BurstCompletion: this
+    // loop runs for every line fill and EDMA write.
     uint64_t pos = offset;
     uint64_t cycle = arrival;
-    uint64_t end = arrival;
     while (pos < offset + length) {
         const uint64_t chunk_end =
             std::min(offset + length, (pos / config_.burst_bytes + 1) * config_.burst_bytes);
-        request.offset = pos;
-        request.bytes = static_cast<uint32_t>(chunk_end - pos);
-        BurstCompletion c = serve(request, cycle);
-        end = c.end_cycle;
-        cycle = end;
+        const auto bytes = static_cast<uint32_t>(chunk_end - pos);
+        const SdramBurst burst = sdram_.access(cycle, pos, bytes, is_read);
+        account(master, is_read, bytes, cycle, burst);
+        cycle = burst.end_cycle;
         pos = chunk_end;
     }
+    const uint64_t end = cycle;
     // The annotation covers the whole access. The statistics count each chunk as a burst
     // with its latency from the previous chunk's end, so only the first chunk carries the
     // queueing; that keeps per-burst latencies comparable across masters.

@@ -160,7 +160,9 @@ private:
     void arbitrate();
     void complete();
     BurstCompletion serve(const BurstRequest& request, uint64_t arrival_cycle);
-    void account(const BurstCompletion& c);
+    // Per-master statistics of one served burst (serve() and the b_transport chunks).
+    void account(MasterKind master, bool is_read, uint32_t bytes, uint64_t arrival_cycle,
+                 const SdramBurst& burst);
     bool in_window(uint64_t offset, uint64_t bytes) const;
 
     EmifConfig config_;
