@@ -30,10 +30,16 @@ void Bus::map(uint64_t base, uint64_t size, unsigned target_index, std::string t
 
 const Bus::Mapping* Bus::decode(uint64_t address) const {
     // Mappings never overlap, so the first match is the only one.
-    if (last_hit_ < map_.size()) {
-        const Mapping& m = map_[last_hit_];
-        if (address >= m.base && address - m.base < m.size)
-            return &m;
+    auto contains = [address](const Mapping& m) {
+        return address >= m.base && address - m.base < m.size;
+    };
+    if (map_.empty())
+        return nullptr;
+    if (contains(map_[recent_hits_[0]]))
+        return &map_[recent_hits_[0]];
+    if (contains(map_[recent_hits_[1]])) {
+        std::swap(recent_hits_[0], recent_hits_[1]);
+        return &map_[recent_hits_[0]];
     }
     // The last mapping whose base is <= address is the only candidate.
     const auto after = first_above(address);
@@ -41,7 +47,7 @@ const Bus::Mapping* Bus::decode(uint64_t address) const {
         const size_t i = *(after - 1);
         const Mapping& m = map_[i];
         if (address - m.base < m.size) {
-            last_hit_ = i;
+            recent_hits_ = {i, recent_hits_[0]};
             return &m;
         }
     }

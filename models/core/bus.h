@@ -8,6 +8,7 @@
 #include <systemc>
 #include <tlm>
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -44,14 +45,15 @@ private:
     void invalidate_direct_mem_ptr(int id, sc_dt::uint64 start, sc_dt::uint64 end);
 
     std::vector<Mapping> map_;  // in the order mapped
-    // Indices into map_ by ascending base, for a binary search on a miss of last_hit_: the
-    // EDMA alternates between a video-port FIFO and SDRAM, so half its decodes miss.
+    // Indices into map_ by ascending base, for a binary search when neither recent hit
+    // matches.
     std::vector<size_t> by_base_;
     // The first entry of by_base_ whose mapping starts above `address`.
     std::vector<size_t>::const_iterator first_above(uint64_t address) const;
-    // Index of the last mapping hit: a master's transactions come in runs to one target
-    // (line fills, CPU accesses), so most decodes end at the first comparison.
-    mutable size_t last_hit_ = 0;
+    // The two mappings hit last, most recent first: line fills and CPU accesses come in runs
+    // to one target, and the EDMA alternates between a video-port FIFO and SDRAM, so nearly
+    // every decode ends at one of these (with one entry, half the EDMA's searched).
+    mutable std::array<size_t, 2> recent_hits_{0, 0};
     uint64_t decode_errors_ = 0;
 };
 
