@@ -19,15 +19,12 @@ dm642_target(dm642_tb)
 # Set-up and reporting code (the CLI, scenario loading, compare, sweeps, the reports and the
 # end-of-run checks) runs once per run; the simulation's hot path (firmware, run loop, trace
 # recorder) is elsewhere. The asan preset compiles this code at -O0
-# (DM642_TB_COLD_COMPILE_OPTIONS), a fifth of its build time for no run time that matters.
+# (DM642_TB_COLD_COMPILE_OPTIONS): at -O1 it took about a quarter of that build (377 of
+# 1 529 CPU-s), for no run time that matters.
 if(DM642_TB_COLD_COMPILE_OPTIONS)
-    file(GLOB dm642_tb_cold_sources CONFIGURE_DEPENDS
-        ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp
-        ${CMAKE_CURRENT_SOURCE_DIR}/scenario/*.cpp
-        ${CMAKE_CURRENT_SOURCE_DIR}/compare/*.cpp
-        ${CMAKE_CURRENT_SOURCE_DIR}/sweep/*.cpp)
-    list(APPEND dm642_tb_cold_sources ${CMAKE_CURRENT_SOURCE_DIR}/run/report.cpp
-        ${CMAKE_CURRENT_SOURCE_DIR}/run/figures.cpp ${CMAKE_CURRENT_SOURCE_DIR}/run/checks.cpp)
+    set(dm642_tb_cold_sources ${DM642_TB_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
+    list(FILTER dm642_tb_cold_sources INCLUDE REGEX
+         "/tb/(cli|scenario|compare|sweep)/|/tb/run/(report|figures|checks)\\.cpp$")
     set_source_files_properties(${dm642_tb_cold_sources} PROPERTIES
         COMPILE_OPTIONS "${DM642_TB_COLD_COMPILE_OPTIONS}")
 endif()
