@@ -27,8 +27,16 @@ public:
     }
     // First cycle boundary at or after t.
     uint64_t next_cycle_at_or_after(const sc_core::sc_time& t) const {
-        const uint64_t c = cycle_at(t);
-        return ps_of_cycle(c) < t.value() ? c + 1 : c;
+        const uint64_t ps = t.value();
+        if (ps > max_fast_ps_) {
+            const uint64_t c = cycle_at_wide(ps);
+            return ps_of_cycle(c) < ps ? c + 1 : c;
+        }
+        // With ps * den = c * num + r, cycle c's edge ceil(c * num / den) lies before ps
+        // exactly when r >= den: one division (quotient and remainder) instead of two.
+        const uint64_t scaled = ps * den_;
+        const uint64_t c = scaled / num_;
+        return scaled - c * num_ >= den_ ? c + 1 : c;
     }
     // Delay from `now` until `cycles` full cycles after the next cycle boundary at or after now.
     // Models use this to wait for "N cycles from here" without drift.

@@ -304,16 +304,18 @@ void Emif::transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay) {
     // The data moved above (storage_.execute), so each chunk is timed and counted only, as
     // serve() would for a timing-only request, without building its BurstCompletion: this
     // loop runs for every line fill and EDMA write.
+    // After the first chunk every chunk starts on a burst boundary.
+    const uint64_t stop = offset + length;
     uint64_t pos = offset;
+    uint64_t chunk_end = std::min(stop, (pos / config_.burst_bytes + 1) * config_.burst_bytes);
     uint64_t cycle = arrival;
-    while (pos < offset + length) {
-        const uint64_t chunk_end =
-            std::min(offset + length, (pos / config_.burst_bytes + 1) * config_.burst_bytes);
+    while (pos < stop) {
         const auto bytes = static_cast<uint32_t>(chunk_end - pos);
         const SdramBurst burst = sdram_.access(cycle, pos, bytes, is_read);
         account(master, is_read, bytes, cycle, burst);
         cycle = burst.end_cycle;
         pos = chunk_end;
+        chunk_end = std::min(stop, pos + config_.burst_bytes);
     }
     const uint64_t end = cycle;
     // The annotation covers the whole access. The statistics count each chunk as a burst

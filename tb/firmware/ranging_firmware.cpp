@@ -286,10 +286,18 @@ uint64_t RangingFirmware::issue_line_fills(TaskContext& ctx, uint64_t count,
         fill_errors_ += status != tlm::TLM_OK_RESPONSE ? run_lines : 0;
         run_lines = 0;
     };
+    // The cursor walks the pair's lines, camera 0's then camera 1's, and wraps; split once
+    // here and stepped below (the divisions per fill showed in the profile).
+    const uint64_t first = fill_cursor_ % (kCameras * lines_per_field);
+    uint64_t camera = first / lines_per_field;
+    uint64_t line = first % lines_per_field;
+    fill_cursor_ += count;
     for (uint64_t i = 0; i < count; ++i) {
-        const uint64_t n = fill_cursor_++ % (kCameras * lines_per_field);
-        const uint64_t address =
-            window.base[n / lines_per_field] + (n % lines_per_field) * kLineFillBytes;
+        const uint64_t address = window.base[camera] + line * kLineFillBytes;
+        if (++line == lines_per_field) {
+            line = 0;
+            camera = camera + 1 == kCameras ? 0 : camera + 1;
+        }
         const bool extends =
             lines_merge && run_lines > 0 && address == run_address + run_lines * kLineFillBytes;
         if (!extends) {

@@ -69,6 +69,13 @@ TEST(ClockDomain, SixtyFourBitPathAgreesWithTheExactFormula) {
             const u128 want_c = static_cast<u128>(ps) * f / kPs;
             ASSERT_EQ(clk.cycle_at(dm642::from_ps(ps)), static_cast<uint64_t>(want_c))
                 << f << " " << ps;
+            // The first edge at or after ps: want_c, or the next one if want_c's edge is
+            // earlier (next_cycle_at_or_after takes it from the division's remainder).
+            const u128 edge_ps = (want_c * kPs + f - 1) / f;
+            const u128 want_next = edge_ps < ps ? want_c + 1 : want_c;
+            ASSERT_EQ(clk.next_cycle_at_or_after(dm642::from_ps(ps)),
+                      static_cast<uint64_t>(want_next))
+                << f << " " << ps;
         }
     }
 }
