@@ -119,7 +119,7 @@ void TraceRecorder::on_span(const ExecContext& ctx, const sc_core::sc_time& begi
     if (!in_window(begin_ps))
         return;
     // A span that runs past the window is cut at its end, like every other track.
-    data_.spans.push_back(
+    spans_.push_back(
         {it->second, label_index(ctx.activity()), begin_ps, std::min(to_ps(end), window_end_ps_)});
 }
 
@@ -138,15 +138,15 @@ void TraceRecorder::flush_fill(size_t fifo, bool coalesce) {
     if (s.empty())
         return;
     if (!coalesce || s.size() <= 2) {
-        data_.fills.insert(data_.fills.end(), s.begin(), s.end());
+        fills_.insert(fills_.end(), s.begin(), s.end());
     } else {
         // The TR's bursts each give a level before and after: keep the highest (the first
         // one at or above every other) and the level the TR left behind.
         const auto peak = std::max_element(
             s.begin(), s.end(), [](const auto& a, const auto& b) { return a.level < b.level; });
-        data_.fills.push_back(*peak);
+        fills_.push_back(*peak);
         if (peak != s.end() - 1)
-            data_.fills.push_back(s.back());
+            fills_.push_back(s.back());
     }
     s.clear();
 }
@@ -158,8 +158,8 @@ void TraceRecorder::on_tr(const EdmaTrRecord& r) {
             pending_[static_cast<size_t>(channel_fifo_[r.channel])].samples.clear();
         return;
     }
-    data_.transfers.push_back({r.channel, r.queue, to_ps(r.event_time), to_ps(r.start_time),
-                               to_ps(r.end_time), r.bytes, r.final, r.error});
+    transfers_.push_back({r.channel, r.queue, to_ps(r.event_time), to_ps(r.start_time),
+                          to_ps(r.end_time), r.bytes, r.final, r.error});
     if (r.channel < channel_fifo_.size() && channel_fifo_[r.channel] >= 0)
         flush_fill(static_cast<size_t>(channel_fifo_[r.channel]), true);
 }
@@ -172,6 +172,12 @@ void TraceRecorder::finish(const std::vector<FrameResult>& frames) {
     sync_contexts();  // a context that never ran still gets its track and running flag
     for (size_t f = 0; f < pending_.size(); ++f)
         flush_fill(f, false);
+    data_.spans.assign(spans_.begin(), spans_.end());
+    data_.transfers.assign(transfers_.begin(), transfers_.end());
+    data_.fills.assign(fills_.begin(), fills_.end());
+    spans_ = {};
+    transfers_ = {};
+    fills_ = {};
     data_.end_ps = std::min(now_ps(), window_end_ps_);
     for (const FrameResult& f : frames) {
         if (in_window(to_ps(f.end_time)))

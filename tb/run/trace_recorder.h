@@ -13,6 +13,7 @@
 
 #include <array>
 #include <cstdint>
+#include <deque>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -62,6 +63,12 @@ private:
     Board& board_;
     const RangingFirmware& firmware_;
     TraceData data_;
+    // The three tracks that grow with every TR are collected in deques and moved into data_
+    // by finish(): a growing vector copied and re-faulted its whole content at each doubling,
+    // inside the simulation (3% of its CPU time on traces/default).
+    std::deque<TraceData::Span> spans_;
+    std::deque<TraceData::Transfer> transfers_;
+    std::deque<TraceData::FillSample> fills_;
     std::unordered_map<const ExecContext*, uint32_t> context_index_;
     std::unordered_map<std::string, uint32_t> label_index_;
     std::array<int, 64> channel_fifo_{};         // EDMA channel -> index into data_.fifos, -1 none
