@@ -4,8 +4,8 @@
 // unmapped one by one, and once its dynamic threshold has risen, the top of the heap is
 // trimmed whenever more than twice that threshold is free. The next frame then faults every
 // page in again, and on the paravirtualised VMs we run on a fault (plus the TLB shoot-down of
-// the unmap) costs microseconds: measured in docs/performance.md "Allocator policy", 28% of
-// the simulation's CPU time on traces/default.
+// the unmap) costs microseconds: 26% of the simulation's CPU time on traces/default without
+// the trace (docs/performance.md, "Where it stands (fifth session: the allocator policy)").
 //
 // keep_freed_memory_for_reuse() keeps freed memory in the process for the next frame: blocks
 // up to 32 MiB (glibc's largest mmap threshold on 64-bit) come from the heap, and the heap is

@@ -300,11 +300,11 @@ void Emif::transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay) {
     const sc_core::sc_time now = sc_core::sc_time_stamp();
     const uint64_t arrival = eclk_.next_cycle_at_or_after(now + delay);
     const bool is_read = tx.is_read();
-    // Split at burst-size boundaries: a cache line fill is one burst, a long CPU copy many.
-    // The data moved above (storage_.execute), so each chunk is timed and counted only, as
-    // serve() would for a timing-only request, without building its BurstCompletion: this
-    // loop runs for every line fill and EDMA write.
-    // After the first chunk every chunk starts on a burst boundary.
+    // Split at burst-size boundaries: a cache line fill is one burst, a long CPU copy many;
+    // after the first chunk every chunk starts on a boundary. The data moved above
+    // (storage_.execute), so each chunk is timed and counted only, as serve() would for a
+    // timing-only request, without building its BurstCompletion: this loop runs for every
+    // line fill and EDMA write.
     const uint64_t stop = offset + length;
     uint64_t pos = offset;
     uint64_t chunk_end = std::min(stop, (pos / config_.burst_bytes + 1) * config_.burst_bytes);
