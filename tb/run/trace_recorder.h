@@ -63,8 +63,8 @@ private:
     Board& board_;
     const RangingFirmware& firmware_;
     TraceData data_;
-    // The three tracks that grow with every TR are collected in deques and moved into data_
-    // by finish(): a growing vector copied and re-faulted its whole content at each doubling,
+    // The three tracks that grow with every TR are collected in deques and copied into data_
+    // once by finish(): a growing vector copied and re-faulted its content at each doubling,
     // inside the simulation (3% of its CPU time on traces/default).
     std::deque<TraceData::Span> spans_;
     std::deque<TraceData::Transfer> transfers_;
