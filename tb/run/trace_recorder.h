@@ -43,6 +43,8 @@ public:
 
     // Call once after the last sc_start.
     void finish(const std::vector<FrameResult>& frames);
+    // Complete only after finish(): until then spans, transfers and fills sit in the deques
+    // below, and frames, ownership and races are not collected yet.
     const TraceData& data() const { return data_; }
     // timeline.json and waves.vcd in `dir`, each through write_text_atomic; with run.trace
     // false, removes those of an earlier run instead.
