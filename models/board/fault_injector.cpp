@@ -93,7 +93,9 @@ public:
             return;
         }
         VideoPort& port = *owner_.ports_[camera_];
-        const VideoPort::Stats before = port.stats();
+        const VideoPort::Stats& stats = port.stats();
+        const LineCounters before{stats.sync_errors, stats.lines_without_sav, stats.corrected_codes,
+                                  stats.fields_captured};
         const uint32_t field_lines = get_field(port.vcastat.value(), 16, 12);
         port.on_line(bytes, n, start);
         owner_.after_line(camera_, frame, line, start, before, field_lines, n);
@@ -466,7 +468,7 @@ void FaultInjector::add_incident(const VideoIncident& incident) {
 }
 
 void FaultInjector::after_line(unsigned port, uint64_t frame, int line,
-                               const sc_core::sc_time& start, const VideoPort::Stats& before,
+                               const sc_core::sc_time& start, const LineCounters& before,
                                uint32_t field_lines_before, size_t n) {
     (void)n;
     const VideoPort& vp = *ports_[port];

@@ -154,8 +154,16 @@ private:
     void open_window(size_t i);
     void close_window(size_t i);
     void filter_line(unsigned camera, uint64_t frame, int line, std::vector<uint8_t>& bytes);
+    // The port counters a line can move, taken before it is delivered (not the whole Stats:
+    // its per-field vectors would be copied for every line).
+    struct LineCounters {
+        uint64_t sync_errors = 0;
+        uint64_t lines_without_sav = 0;
+        uint64_t corrected_codes = 0;
+        uint64_t fields_captured = 0;
+    };
     void after_line(unsigned port, uint64_t frame, int line, const sc_core::sc_time& start,
-                    const VideoPort::Stats& before, uint32_t field_lines_before, size_t n);
+                    const LineCounters& before, uint32_t field_lines_before, size_t n);
     void add_incident(const VideoIncident& incident);
     void on_tr(const EdmaTrRecord& tr);
     bool silent(unsigned camera, const sc_core::sc_time& t) const;

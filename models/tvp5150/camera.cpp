@@ -100,20 +100,25 @@ void Tvp5150Camera::emit_line() {
     if (frame_valid_ && raw_ && raw_begin >= raw_frame_.size()) {
         line_ = bt656::kLinesPerFrame;  // the capture ended early: rest of the slot silent
     } else if (frame_valid_) {
+        const uint8_t* line = nullptr;
+        size_t n = bt656::kLineBytes;
         if (raw_) {
-            const size_t n = std::min(bt656::kLineBytes, raw_frame_.size() - raw_begin);
-            line_bytes_.assign(raw_frame_.begin() + static_cast<long>(raw_begin),
-                               raw_frame_.begin() + static_cast<long>(raw_begin + n));
+            line = raw_frame_.data() + raw_begin;
+            n = std::min(bt656::kLineBytes, raw_frame_.size() - raw_begin);
         } else {
-            const uint8_t* line = encoded_->line(line_);
-            line_bytes_.assign(line, line + bt656::kLineBytes);
+            line = encoded_->line(line_);
         }
-        if (filter_)
+        // Only a filter needs its own copy to change; otherwise the sink reads the stored
+        // encoding in place (a 1728-byte copy per line was ~1% of a run).
+        if (filter_) {
+            line_bytes_.assign(line, line + n);
             filter_(frame_, line_, line_bytes_);
-        ++stats_.lines_emitted;
-        if (sink_ != nullptr) {
-            sink_->on_line(line_bytes_.data(), line_bytes_.size(), sc_core::sc_time_stamp());
+            line = line_bytes_.data();
+            n = line_bytes_.size();
         }
+        ++stats_.lines_emitted;
+        if (sink_ != nullptr)
+            sink_->on_line(line, n, sc_core::sc_time_stamp());
     } else {
         line_ = bt656::kLinesPerFrame;  // a dropped slot stays silent: skip to the next frame
     }
