@@ -184,6 +184,11 @@ ParamSchema build_schema() {
                  "issue each kernel's external L2 line fills through the EMIF model while it "
                  "runs (they compete with the EDMA); false: charge the idle-bus estimate",
                  "testbench switch"));
+    s.add(num("c64x.l2_fill_batch", T::kInt, "4", "line fills", 1, 4096,
+              "with c64x.l2_fills_via_emif: line fills a kernel issues back to back between "
+              "two pieces of its computation; larger batches mean fewer scheduler switches "
+              "(a faster run) but fills that claim the EMIF in longer runs ahead of the EDMA",
+              "testbench switch: speed against fidelity, measured in docs/firmware.md"));
     s.add(num("budget.frame_ms", T::kDouble, "39", "ms", 0.001, 1e6,
               "ranging time budget per frame", "paper 4.2 Table 3 (about 39 ms)"));
     s.add(num("run.frames", T::kInt, "0", "frames", 0, 1000000,

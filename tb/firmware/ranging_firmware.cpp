@@ -35,6 +35,7 @@ RangingFirmware::Config RangingFirmware::config_from(const dm642::Config& platfo
     c.pipeline.edge_threshold = static_cast<int>(platform.get_int("algo.edge_threshold"));
     c.cost = cost_params_from_config(platform);
     c.l2_fills_via_emif = platform.get_bool("c64x.l2_fills_via_emif");
+    c.fills_per_slice = static_cast<unsigned>(platform.get_int("c64x.l2_fill_batch"));
     return c;
 }
 

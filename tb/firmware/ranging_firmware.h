@@ -102,10 +102,10 @@ public:
         // compete with the capture EDMA and the background traffic (c64x.l2_fills_via_emif);
         // off: charge the cost model's idle-bus estimate instead.
         bool l2_fills_via_emif = true;
-        // Line fills issued back to back before the kernel's next piece of computation. The
-        // EMIF serves b_transport reservations in call order, so a long batch would claim the
-        // bus ahead of masters that arrive meanwhile; small batches keep the fills in
-        // simulated-time order with the EDMA and the traffic.
+        // Line fills issued back to back before the kernel's next piece of computation
+        // (c64x.l2_fill_batch). The EMIF serves b_transport reservations in call order, so a
+        // long batch would claim the bus ahead of masters that arrive meanwhile; small
+        // batches keep the fills in simulated-time order with the EDMA and the traffic.
         unsigned fills_per_slice = 4;
         PipelineParams pipeline;
         CostParams cost;

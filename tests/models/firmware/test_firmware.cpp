@@ -17,6 +17,7 @@
 #include <functional>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "kernels/pipeline.h"
@@ -72,8 +73,12 @@ struct Bench {
     std::vector<uint64_t> task_cycles;  // the task's cpu + stall cycles at each publication
     double wall_s = 0;
 
-    Bench(uint64_t frames, unsigned ring, bool keep_maps, Board::Options options = {}) {
+    // `overrides`: platform parameters set before the board is built (NAME, VALUE).
+    Bench(uint64_t frames, unsigned ring, bool keep_maps, Board::Options options = {},
+          const std::vector<std::pair<std::string, std::string>>& overrides = {}) {
         cfg.set("run.frames", std::to_string(frames), "test");
+        for (const auto& [name, value] : overrides)
+            cfg.set(name, value, "test");
         board = std::make_unique<Board>("board", cfg, options);
         for (unsigned cam = 0; cam < 2; ++cam)
             board->set_frame_source(cam, [cam](uint64_t) { return tsukuba(cam == 1); });
@@ -313,6 +318,50 @@ TEST(Firmware, KernelLineFillsAreEmifReadsThatCompeteWithOtherMasters) {
     // Charging the idle-bus estimate instead would leave the two equal.
     EXPECT_EQ(fills_b, fills_q);
     EXPECT_GT(static_cast<double>(stall_b) / fills_b, static_cast<double>(stall_q) / fills_q);
+}
+
+// c64x.l2_fill_batch trades fidelity for speed: the same fills go to the EMIF in longer
+// back-to-back runs, so the firmware waits less often (fewer delta cycles) while the frame
+// times move only by how the EDMA's bursts now fall between the runs.
+TEST(Firmware, LargerLineFillBatchesIssueTheSameFillsWithFewerWaits) {
+    auto run = [](unsigned batch) {
+        return run_in_child([batch] {
+            Bench b(4, 4, false, {}, {{"c64x.l2_fill_batch", std::to_string(batch)}});
+            b.run(4);
+            int64_t fills = 0;
+            double ranging_ms = 0;
+            for (const FrameResult& r : b.results) {
+                ranging_ms += r.ranging_ms;
+                for (const KernelCycles& k : r.kernels)
+                    fills += k.line_fills;
+            }
+            std::ostringstream o;
+            o << b.results.size() << ' ' << fills << ' ' << ranging_ms << ' '
+              << sc_core::sc_delta_count() << ' '
+              << b.board->emif().stats(MasterKind::kL2Cache).bytes_read;
+            return o.str();
+        });
+    };
+    std::istringstream small(run(4)), large(run(64));
+    size_t n_s = 0, n_l = 0;
+    int64_t fills_s = 0, fills_l = 0;
+    double ms_s = 0, ms_l = 0;
+    uint64_t deltas_s = 0, deltas_l = 0, bytes_s = 0, bytes_l = 0;
+    small >> n_s >> fills_s >> ms_s >> deltas_s >> bytes_s;
+    large >> n_l >> fills_l >> ms_l >> deltas_l >> bytes_l;
+    std::printf("[ batch    ] 4: %zu results, %lld fills, %.4f ms ranging, %llu deltas\n", n_s,
+                static_cast<long long>(fills_s), ms_s, static_cast<unsigned long long>(deltas_s));
+    std::printf("[ batch    ] 64: %zu results, %lld fills, %.4f ms ranging, %llu deltas\n", n_l,
+                static_cast<long long>(fills_l), ms_l, static_cast<unsigned long long>(deltas_l));
+    ASSERT_GT(n_s, 0u);
+    EXPECT_EQ(n_l, n_s);
+    ASSERT_GT(fills_s, 0);
+    EXPECT_EQ(fills_l, fills_s);
+    EXPECT_EQ(bytes_l, bytes_s);
+    EXPECT_LT(deltas_l, deltas_s);
+    // docs/firmware.md's table: batch sizes move the frame time by well under 1%.
+    EXPECT_NEAR(ms_l / ms_s, 1.0, 0.01);
+    EXPECT_NE(ms_l, ms_s);  // the batch really reached the firmware
 }
 
 TEST(Firmware, AOneBufferRingIsCaughtAsABufferRace) {
