@@ -227,20 +227,48 @@ void RangingFirmware::charge(TaskContext& ctx, const PipelineWorkload& work, con
         // Slice i's fill stall and slice i+1's computation run back to back with nothing in
         // between, so they share one wait: the fills are still issued at the end of each
         // slice's computation, as with one wait per part, at a third of the scheduler cost.
+        //
+        // Slices that end before any other process has anything to do are not waited for one
+        // by one (the run-ahead): their cycles are kept and spent in the next wait, and their
+        // fills go out with the slice's end as the TLM delay, so the EMIF serves them at the
+        // same instants and in the same bus state as after a wait. Nothing else runs in
+        // between by construction (sc_time_to_pending_activity), so no interrupt can land
+        // inside them; only the scheduler's switches are saved.
         charged.stall_cycles = 0;
         const LineFillWindow window = line_fill_window(result);
+        const ClockDomain& cpu = board_.cpu_clock();
         uint64_t fill_stall = 0;
+        uint64_t ahead_cpu = 0;  // cycles of slices run ahead, not yet waited for
+        uint64_t ahead_stall = 0;
         for (uint64_t i = 0; i < slices; ++i) {
             const uint64_t l1d = share(mem.l1d_stall_cycles, i);
-            ctx.consume({CycleSpan{fill_stall, CycleKind::kStall},
-                         CycleSpan{share(k->cost.cpu_cycles, i), CycleKind::kCpu},
-                         CycleSpan{l1d, CycleKind::kStall}});
+            const uint64_t cpu_cycles = share(k->cost.cpu_cycles, i);
+            const uint64_t ahead = ahead_cpu + ahead_stall + fill_stall + cpu_cycles + l1d;
+            const sc_core::sc_time now = ctx.now();
+            const sc_core::sc_time slice_end =
+                cpu.time_of_cycle(cpu.next_cycle_at_or_after(now) + ahead);
+            if (fw_.run_ahead && board_.cpu().current() == &ctx.thread().exec() &&
+                slice_end - now < sc_core::sc_time_to_pending_activity()) {
+                ahead_cpu += cpu_cycles;
+                ahead_stall += fill_stall + l1d;
+            } else {
+                ctx.consume({CycleSpan{ahead_stall, CycleKind::kStall},
+                             CycleSpan{ahead_cpu, CycleKind::kCpu},
+                             CycleSpan{fill_stall, CycleKind::kStall},
+                             CycleSpan{cpu_cycles, CycleKind::kCpu},
+                             CycleSpan{l1d, CycleKind::kStall}});
+                ahead_cpu = ahead_stall = 0;
+            }
             const uint64_t fills = share(mem.l2_misses, i);
-            fill_stall = issue_line_fills(ctx, fills, window);
+            fill_stall = issue_line_fills(
+                ctx, fills, window,
+                cpu.time_of_cycle(cpu.next_cycle_at_or_after(ctx.now()) + ahead_cpu + ahead_stall));
             charged.stall_cycles += static_cast<int64_t>(l1d + fill_stall);
             charged.line_fills += static_cast<int64_t>(fills);
         }
-        ctx.stall(fill_stall);
+        ctx.consume({CycleSpan{ahead_stall, CycleKind::kStall},
+                     CycleSpan{ahead_cpu, CycleKind::kCpu},
+                     CycleSpan{fill_stall, CycleKind::kStall}});
     }
     ctx.set_activity("");
     result.charged_cycles += charged.cpu_cycles + charged.stall_cycles;
@@ -264,7 +292,8 @@ RangingFirmware::LineFillWindow RangingFirmware::line_fill_window(const FrameRes
 }
 
 uint64_t RangingFirmware::issue_line_fills(TaskContext& ctx, uint64_t count,
-                                           const LineFillWindow& window) {
+                                           const LineFillWindow& window,
+                                           const sc_core::sc_time& at) {
     const uint64_t lines_per_field = window.lines_per_field;
     // Back-to-back fills of adjacent lines go out as one read: the EMIF splits an access at
     // burst boundaries and serves the chunks back to back, exactly as it serves the separate
@@ -272,7 +301,8 @@ uint64_t RangingFirmware::issue_line_fills(TaskContext& ctx, uint64_t count,
     // burst boundary. Otherwise each line is its own read.
     const uint32_t burst = board_.emif().config().burst_bytes;
     const bool lines_merge = burst != 0 && kLineFillBytes % burst == 0;
-    sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
+    const sc_core::sc_time now = ctx.now();
+    sc_core::sc_time delay = at - now;
     uint64_t run_address = 0;
     uint64_t run_lines = 0;
     auto flush = [&] {
@@ -311,8 +341,7 @@ uint64_t RangingFirmware::issue_line_fills(TaskContext& ctx, uint64_t count,
     }
     flush();
     const ClockDomain& cpu = board_.cpu_clock();
-    const sc_core::sc_time now = ctx.now();
-    const uint64_t wait = cpu.next_cycle_at_or_after(now + delay) - cpu.next_cycle_at_or_after(now);
+    const uint64_t wait = cpu.next_cycle_at_or_after(now + delay) - cpu.next_cycle_at_or_after(at);
     return wait + count * static_cast<uint64_t>(fw_.cost.l2_miss_overhead_cycles);
 }
 

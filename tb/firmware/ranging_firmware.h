@@ -107,6 +107,9 @@ public:
         // long batch would claim the bus ahead of masters that arrive meanwhile; small
         // batches keep the fills in simulated-time order with the EDMA and the traffic.
         unsigned fills_per_slice = 4;
+        // Slices that end before any other process has work are spent without a wait each
+        // (see charge()); off only to check that it changes nothing.
+        bool run_ahead = true;
         PipelineParams pipeline;
         CostParams cost;
     };
@@ -157,7 +160,10 @@ private:
     LineFillWindow line_fill_window(const FrameResult& pair) const;
     // Reads `count` L2 lines of the window through the EMIF as the L2 controller would; returns
     // the stall cycles they cost the task, which the caller then spends.
-    uint64_t issue_line_fills(TaskContext& ctx, uint64_t count, const LineFillWindow& window);
+    // Issues the fills at simulated time `at` (>= now: a slice run ahead), returns the stall
+    // in CPU cycles from `at`.
+    uint64_t issue_line_fills(TaskContext& ctx, uint64_t count, const LineFillWindow& window,
+                              const sc_core::sc_time& at);
     cv::Mat read_field(TaskContext& ctx, unsigned camera, unsigned buffer);
     void on_tr(const EdmaTrRecord& record);
     uint64_t hwi_cycles() const;

@@ -75,7 +75,8 @@ struct Bench {
 
     // `overrides`: platform parameters set before the board is built (NAME, VALUE).
     Bench(uint64_t frames, unsigned ring, bool keep_maps, Board::Options options = {},
-          const std::vector<std::pair<std::string, std::string>>& overrides = {}) {
+          const std::vector<std::pair<std::string, std::string>>& overrides = {},
+          bool run_ahead = true) {
         cfg.set("run.frames", std::to_string(frames), "test");
         for (const auto& [name, value] : overrides)
             cfg.set(name, value, "test");
@@ -85,6 +86,7 @@ struct Bench {
         RangingFirmware::Config fc = RangingFirmware::config_from(cfg);
         fc.ring_buffers = ring;
         fc.keep_maps = keep_maps;
+        fc.run_ahead = run_ahead;
         RectifiedGeometry g;
         g.fx = g.fy = 400;
         g.cx_left = g.cx_right = 180;
@@ -362,6 +364,45 @@ TEST(Firmware, LargerLineFillBatchesIssueTheSameFillsWithFewerWaits) {
     // docs/firmware.md's table: batch sizes move the frame time by well under 1%.
     EXPECT_NEAR(ms_l / ms_s, 1.0, 0.01);
     EXPECT_NE(ms_l, ms_s);  // the batch really reached the firmware
+}
+
+// The run-ahead of charge() skips only waits in which nothing else would have happened, so
+// with it on and off every result, stall, race and EMIF count is the same, with fewer delta
+// cycles. Urgent background reads every 400 us leave gaps to run ahead in and keep the EMIF
+// busy at other times, so the fills' stalls depend on exactly when they are issued.
+TEST(Firmware, RunningSlicesAheadChangesNothingButTheNumberOfWaits) {
+    auto run = [](bool run_ahead) {
+        return run_in_child([run_ahead] {
+            Board::Options options;
+            for (int i = 0; i < 800; ++i) {
+                options.traffic.push_back({sc_core::sc_time(400.0 * i, sc_core::SC_US), 2048, true,
+                                           static_cast<uint64_t>(0x01000000 + (i % 64) * 2048)});
+            }
+            options.traffic_priority = 0;
+            Bench b(4, 3, false, options, {}, run_ahead);
+            b.run(4);
+            std::ostringstream o;
+            o << serialize(b.results) << "races " << b.fw->buffer_races().size();
+            for (const MasterKind m :
+                 {MasterKind::kL2Cache, MasterKind::kEdma, MasterKind::kTraffic}) {
+                const EmifMasterStats& st = b.board->emif().stats(m);
+                o << " | " << st.bursts << ' ' << st.bytes_read << ' ' << st.bytes_written << ' '
+                  << st.busy_cycles << ' ' << st.latency_sum_cycles << ' ' << st.latency_max_cycles;
+            }
+            o << "\ndeltas " << sc_core::sc_delta_count() << '\n';
+            return o.str();
+        });
+    };
+    const std::string ahead = run(true), waiting = run(false);
+    const auto cut = [](const std::string& s) { return s.substr(0, s.rfind("deltas ")); };
+    const auto deltas = [](const std::string& s) {
+        return std::stoull(s.substr(s.rfind("deltas ") + 7));
+    };
+    std::printf("%s", ahead.c_str());
+    std::printf("[ waiting  ] %s", waiting.substr(waiting.rfind("deltas ")).c_str());
+    ASSERT_NE(ahead.find("gaussian:"), std::string::npos);
+    EXPECT_EQ(cut(ahead), cut(waiting));
+    EXPECT_LT(deltas(ahead), deltas(waiting) * 9 / 10);
 }
 
 TEST(Firmware, AOneBufferRingIsCaughtAsABufferRace) {
