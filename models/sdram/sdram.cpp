@@ -78,6 +78,7 @@ void Sdram::update_shifts() {
     bus_shift_ = log2_exact(geometry_.bus_bytes);
     row_shift_ = log2_exact(geometry_.row_bytes());
     bank_shift_ = log2_exact(geometry_.banks);
+    shifts_only_ = bus_shift_ >= 0 && row_shift_ >= 0 && bank_shift_ >= 0;
 }
 
 void Sdram::set_timing(const SdramTiming& timing) {
@@ -186,6 +187,42 @@ SdramBurst Sdram::access(uint64_t earliest_cycle, uint64_t offset, uint64_t byte
     }
     SdramBurst b;
     uint64_t start = std::max(earliest_cycle, busy_until_);
+    // The common case, in a straight line: power-of-two geometry, no refresh due, the burst
+    // inside one row (every EDMA burst and line fill at the defaults; 10^6 calls per
+    // traces/default run). Same arithmetic as the general loop below.
+    if (shifts_only_ && next_refresh_cycle_ > start &&
+        (offset >> row_shift_) == ((offset + bytes - 1) >> row_shift_)) {
+        b.start_cycle = start;
+        const uint64_t word = offset >> bus_shift_;
+        const uint64_t above = word >> geometry_.col_bits;
+        const auto bank = static_cast<uint32_t>(above & (geometry_.banks - 1));
+        const auto row_tag = static_cast<uint32_t>(
+            ((above >> bank_shift_) & ((uint64_t{1} << geometry_.row_bits) - 1)) + 1);
+        uint32_t& open = open_row_[bank];
+        uint64_t cycles = is_read ? timing_.cas_latency : 0;
+        if (open == row_tag) {
+            b.row_hits = 1;
+        } else if (open == 0) {
+            b.row_idle = 1;
+            cycles += timing_.trcd;
+        } else {
+            b.row_conflicts = 1;
+            cycles += timing_.trp + timing_.trcd;
+        }
+        open = row_tag;
+        const uint64_t beats = ((offset + bytes - 1) >> bus_shift_) - word + 1;
+        b.data_cycles = beats;
+        cycles += beats;
+        b.end_cycle = start + cycles;
+        busy_until_ = b.end_cycle;
+        ++stats_.bursts;
+        stats_.row_hits += b.row_hits;
+        stats_.row_idle += b.row_idle;
+        stats_.row_conflicts += b.row_conflicts;
+        stats_.data_cycles += beats;
+        stats_.busy_cycles += cycles;
+        return b;
+    }
     const uint64_t refreshes_before = stats_.refreshes;
     // refresh_until() changes nothing before the next refresh is due (the common case).
     if (next_refresh_cycle_ <= start)

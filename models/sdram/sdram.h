@@ -125,6 +125,7 @@ private:
     int bus_shift_ = -1;  // -1: not a power of two
     int row_shift_ = -1;
     int bank_shift_ = -1;
+    bool shifts_only_ = false;  // all three are powers of two: access() has a fast path
 };
 
 }  // namespace dm642

@@ -2,6 +2,7 @@
 // the default timing (CL 3, tRCD 2, tRP 2, tRC 6, 64-bit bus, 8 column bits, 4 banks).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "models/core/params.h"
@@ -97,6 +98,44 @@ TEST(Sdram, BurstCyclesPredictsAccessWithoutChangingState) {
     const SdramBurst b = s.access(0, 4096, 100, true);
     EXPECT_EQ(b.end_cycle - b.start_cycle, predicted);
     EXPECT_EQ(s.burst_cycles(4096 + 100, 28, true), 3u + 4u);  // now a hit, 28 B from 4196
+}
+
+// access() serves bursts inside one row on a straight-line path and the rest in the general
+// loop; over random bursts (inside rows, crossing them, reads and writes, every bank state)
+// both must charge what burst_cycles() (the loop alone, no state change) predicts, count
+// one row outcome per row segment, and keep the bus timeline.
+TEST(Sdram, EveryBurstCostsWhatBurstCyclesPredicts) {
+    Sdram s = make_sdram(false);
+    uint64_t x = 12345;
+    auto next = [&x] {
+        x = x * 6364136223846793005ull + 1442695040888963407ull;
+        return x >> 33;
+    };
+    uint64_t busy = 0;
+    uint64_t segments = 0;
+    for (int i = 0; i < 20000; ++i) {
+        const uint64_t row = next() % 8;  // few rows: hits, idle banks and conflicts all occur
+        const uint64_t offset = row * 2048 * 4 + (next() % 4) * 2048 + next() % 2048;
+        const uint64_t bytes = 1 + next() % (next() % 4 == 0 ? 3000 : 128);
+        if (offset + bytes > s.geometry().size_bytes)
+            continue;
+        const bool is_read = next() % 2 == 0;
+        const uint64_t earliest = busy + next() % 8;
+        const uint64_t predicted = s.burst_cycles(offset, bytes, is_read);
+        const SdramBurst b = s.access(earliest, offset, bytes, is_read);
+        ASSERT_EQ(b.start_cycle, std::max(earliest, busy)) << i;
+        ASSERT_EQ(b.end_cycle - b.start_cycle, predicted) << i << " at " << offset << " +" << bytes;
+        const uint64_t rows_touched = (offset + bytes - 1) / 2048 - offset / 2048 + 1;
+        ASSERT_EQ(b.row_hits + b.row_idle + b.row_conflicts, rows_touched) << i;
+        ASSERT_EQ(b.data_cycles, (offset + bytes - 1) / 8 - offset / 8 + 1) << i;
+        busy = b.end_cycle;
+        segments += rows_touched;
+    }
+    const SdramStats& st = s.stats();
+    EXPECT_EQ(st.row_hits + st.row_idle + st.row_conflicts, segments);
+    EXPECT_GT(st.row_hits, 0u);
+    EXPECT_GT(st.row_idle, 0u);
+    EXPECT_GT(st.row_conflicts, 0u);
 }
 
 TEST(Sdram, RefreshPushesTheNextAccessAndClosesRows) {
