@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bitset>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
 
 #include "kernels/features.h"
@@ -240,15 +241,23 @@ void RangingFirmware::charge(TaskContext& ctx, const PipelineWorkload& work, con
         uint64_t fill_stall = 0;
         uint64_t ahead_cpu = 0;  // cycles of slices run ahead, not yet waited for
         uint64_t ahead_stall = 0;
+        // The CPU cycle the kept cycles count from (time stands still while running ahead),
+        // and the instant of the next pending activity, which fills cannot move: both are
+        // taken again only after a wait.
+        uint64_t base_cycle = cpu.next_cycle_at_or_after(ctx.now());
+        std::optional<sc_core::sc_time> horizon;
         for (uint64_t i = 0; i < slices; ++i) {
             const uint64_t l1d = share(mem.l1d_stall_cycles, i);
             const uint64_t cpu_cycles = share(k->cost.cpu_cycles, i);
-            const uint64_t ahead = ahead_cpu + ahead_stall + fill_stall + cpu_cycles + l1d;
-            const sc_core::sc_time now = ctx.now();
-            const sc_core::sc_time slice_end =
-                cpu.time_of_cycle(cpu.next_cycle_at_or_after(now) + ahead);
-            if (fw_.run_ahead && board_.cpu().current() == &ctx.thread().exec() &&
-                slice_end - now < sc_core::sc_time_to_pending_activity()) {
+            bool ran_ahead = false;
+            if (fw_.run_ahead && board_.cpu().current() == &ctx.thread().exec()) {
+                const uint64_t ahead = ahead_cpu + ahead_stall + fill_stall + cpu_cycles + l1d;
+                const sc_core::sc_time slice_end = cpu.time_of_cycle(base_cycle + ahead);
+                if (!horizon)
+                    horizon = ctx.now() + sc_core::sc_time_to_pending_activity();
+                ran_ahead = slice_end < *horizon;
+            }
+            if (ran_ahead) {
                 ahead_cpu += cpu_cycles;
                 ahead_stall += fill_stall + l1d;
             } else {
@@ -258,11 +267,12 @@ void RangingFirmware::charge(TaskContext& ctx, const PipelineWorkload& work, con
                              CycleSpan{cpu_cycles, CycleKind::kCpu},
                              CycleSpan{l1d, CycleKind::kStall}});
                 ahead_cpu = ahead_stall = 0;
+                base_cycle = cpu.next_cycle_at_or_after(ctx.now());
+                horizon.reset();
             }
             const uint64_t fills = share(mem.l2_misses, i);
-            fill_stall = issue_line_fills(
-                ctx, fills, window,
-                cpu.time_of_cycle(cpu.next_cycle_at_or_after(ctx.now()) + ahead_cpu + ahead_stall));
+            fill_stall = issue_line_fills(ctx, fills, window,
+                                          cpu.time_of_cycle(base_cycle + ahead_cpu + ahead_stall));
             charged.stall_cycles += static_cast<int64_t>(l1d + fill_stall);
             charged.line_fills += static_cast<int64_t>(fills);
         }
