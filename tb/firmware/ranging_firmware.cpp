@@ -253,8 +253,10 @@ void RangingFirmware::charge(TaskContext& ctx, const PipelineWorkload& work, con
             if (fw_.run_ahead && board_.cpu().current() == &ctx.thread().exec()) {
                 const uint64_t ahead = ahead_cpu + ahead_stall + fill_stall + cpu_cycles + l1d;
                 const sc_core::sc_time slice_end = cpu.time_of_cycle(base_cycle + ahead);
-                if (!horizon)
-                    horizon = ctx.now() + sc_core::sc_time_to_pending_activity();
+                if (!horizon) {
+                    horizon = std::min(ctx.now() + sc_core::sc_time_to_pending_activity(),
+                                       run_ahead_until_);
+                }
                 ran_ahead = slice_end < *horizon;
             }
             if (ran_ahead) {

@@ -125,6 +125,10 @@ public:
     static Config config_from(const dm642::Config& platform);
 
     const CapturePlan& plan() const { return plan_; }
+    // Where the caller's next sc_start ends: slices are not run ahead to it or past it, so
+    // no line fill is issued beyond the point where the simulation stops (SystemC shows the
+    // end of an sc_start to sc_time_to_pending_activity() as nothing). Unset: no limit.
+    void limit_run_ahead(const sc_core::sc_time& until) { run_ahead_until_ = until; }
     uint64_t frames_published() const { return published_; }
     uint64_t frames_dropped() const { return dropped_; }
     uint64_t fields_completed(unsigned camera) const { return fields_done_[camera]; }
@@ -200,6 +204,7 @@ private:
     uint64_t read_errors_ = 0;
     uint64_t fill_cursor_ = 0;          // next line of the pair the line fills read
     std::vector<uint8_t> fill_buffer_;  // where the line fills' (unused) bytes land
+    sc_core::sc_time run_ahead_until_ = sc_core::sc_max_time();
     uint64_t fill_errors_ = 0;
 };
 

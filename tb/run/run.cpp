@@ -192,9 +192,16 @@ int run_scenario(const RunOptions& options) {
     const double sim_ms =
         kFramePeriodMs * static_cast<double>(frames) + max_phase_ms + kTailMarginMs;
     const InterruptGuard interrupt_guard;
+    // The firmware's line-fill run-ahead (docs/firmware.md) must not pass the end of an
+    // sc_start, which SystemC does not show it: a run that stops mid-kernel (interrupted, or
+    // a task still busy at the end) then counts the EMIF traffic of a run that waited.
+    auto simulate = [&firmware](const sc_core::sc_time& duration) {
+        firmware.limit_run_ahead(sc_core::sc_time_stamp() + duration);
+        sc_core::sc_start(duration);
+    };
     for (double done_ms = 0; done_ms < sim_ms && InterruptGuard::signal_number() == 0;
          done_ms += kSliceMs)
-        sc_core::sc_start(sc_core::sc_time(std::min(kSliceMs, sim_ms - done_ms), sc_core::SC_MS));
+        simulate(sc_core::sc_time(std::min(kSliceMs, sim_ms - done_ms), sc_core::SC_MS));
     // A slow ranging (an overloaded bus) can still be running, or a captured pair waiting:
     // every completed pair is either published or dropped once the task is done, so keep
     // going in short steps until it is, bounded so a stuck task cannot hang the run.
@@ -205,7 +212,7 @@ int run_scenario(const RunOptions& options) {
     for (double extra_ms = 0;
          InterruptGuard::signal_number() == 0 && pending() && extra_ms < kMaxExtraMs;
          extra_ms += kExtraStepMs)
-        sc_core::sc_start(sc_core::sc_time(kExtraStepMs, sc_core::SC_MS));
+        simulate(sc_core::sc_time(kExtraStepMs, sc_core::SC_MS));
     const std::string interrupted_by = InterruptGuard::signal_name();
     if (interrupted_by.empty() && pending())
         std::cerr << fmt::format(

@@ -405,6 +405,56 @@ TEST(Firmware, RunningSlicesAheadChangesNothingButTheNumberOfWaits) {
     EXPECT_LT(deltas(ahead), deltas(waiting) * 9 / 10);
 }
 
+// A simulation that stops in the middle of a kernel (an interrupted run) must have issued
+// the same line fills with the run-ahead as without it: the caller tells the firmware where
+// its sc_start ends, since SystemC does not show that end as pending activity. The first
+// pair's ranging starts at ~29.84 ms with the Gaussian, Sobel and feature kernels, whose
+// short slices mostly run ahead; the runs stop every 250 ns from 29.9 to 31.9 ms and record
+// the L2 controller's EMIF bytes at each stop.
+TEST(Firmware, RunAheadStopsWhereTheCallersSimulationStops) {
+    constexpr int kStops = 8000;
+    constexpr double kStepNs = 250;
+    auto run = [](bool run_ahead, bool limit) {
+        return run_in_child([run_ahead, limit] {
+            Bench b(4, 4, false, {}, {}, run_ahead);
+            std::ostringstream o;
+            const sc_core::sc_time first(29.9, sc_core::SC_MS);
+            if (limit)
+                b.fw->limit_run_ahead(first);
+            sc_core::sc_start(first);
+            for (int step = 0; step < kStops; ++step) {
+                const sc_core::sc_time d(kStepNs, sc_core::SC_NS);
+                if (limit)
+                    b.fw->limit_run_ahead(sc_core::sc_time_stamp() + d);
+                sc_core::sc_start(d);
+                o << b.board->emif().stats(MasterKind::kL2Cache).bytes_read << '\n';
+            }
+            return o.str();
+        });
+    };
+    const std::string waiting = run(false, false);
+    const std::string limited = run(true, true);
+    const std::string unlimited = run(true, false);
+    auto differing_stops = [&waiting](const std::string& other) {
+        std::istringstream a(waiting), b(other);
+        int n = 0;
+        for (uint64_t x = 0, y = 0; a >> x && b >> y;)
+            n += x != y;
+        return n;
+    };
+    std::printf(
+        "[ stop     ] stops where the EMIF bytes differ from waiting: limited %d, "
+        "unlimited %d of %d; bytes from %s to %s\n",
+        differing_stops(limited), differing_stops(unlimited), kStops,
+        waiting.substr(0, waiting.find('\n')).c_str(),
+        waiting.substr(waiting.rfind('\n', waiting.size() - 2) + 1).c_str());
+    ASSERT_NE(waiting, "child failed");
+    EXPECT_EQ(limited, waiting);
+    // Without the limit some stops come after fills issued beyond them, which is what the
+    // limit is for (if SystemC ever showed an sc_start's end as pending, this would be 0).
+    EXPECT_GT(differing_stops(unlimited), 0);
+}
+
 TEST(Firmware, AOneBufferRingIsCaughtAsABufferRace) {
     constexpr uint64_t kFrames = 4;
     Bench b(kFrames, 1, false);
