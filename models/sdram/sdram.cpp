@@ -196,32 +196,11 @@ SdramBurst Sdram::access(uint64_t earliest_cycle, uint64_t offset, uint64_t byte
         const uint64_t word = offset >> bus_shift_;
         const uint64_t above = word >> geometry_.col_bits;
         const auto bank = static_cast<uint32_t>(above & (geometry_.banks - 1));
-        const auto row_tag = static_cast<uint32_t>(
-            ((above >> bank_shift_) & ((uint64_t{1} << geometry_.row_bits) - 1)) + 1);
-        uint32_t& open = open_row_[bank];
-        uint64_t cycles = is_read ? timing_.cas_latency : 0;
-        if (open == row_tag) {
-            b.row_hits = 1;
-        } else if (open == 0) {
-            b.row_idle = 1;
-            cycles += timing_.trcd;
-        } else {
-            b.row_conflicts = 1;
-            cycles += timing_.trp + timing_.trcd;
-        }
-        open = row_tag;
+        const auto row = static_cast<uint32_t>((above >> bank_shift_) &
+                                               ((uint64_t{1} << geometry_.row_bits) - 1));
         const uint64_t beats = ((offset + bytes - 1) >> bus_shift_) - word + 1;
         b.data_cycles = beats;
-        cycles += beats;
-        b.end_cycle = start + cycles;
-        busy_until_ = b.end_cycle;
-        ++stats_.bursts;
-        stats_.row_hits += b.row_hits;
-        stats_.row_idle += b.row_idle;
-        stats_.row_conflicts += b.row_conflicts;
-        stats_.data_cycles += beats;
-        stats_.busy_cycles += cycles;
-        return b;
+        return finish(b, activate(bank, row, b) + (is_read ? timing_.cas_latency : 0) + beats);
     }
     const uint64_t refreshes_before = stats_.refreshes;
     // refresh_until() changes nothing before the next refresh is due (the common case).
@@ -237,16 +216,7 @@ SdramBurst Sdram::access(uint64_t earliest_cycle, uint64_t offset, uint64_t byte
     while (pos < end) {
         const uint64_t seg_end = std::min(end, (row_index(pos) + 1) * row_bytes);
         const SdramAddress a = decode(pos);
-        if (open_row_[a.bank] == a.row + 1) {
-            ++b.row_hits;
-        } else if (open_row_[a.bank] == 0) {
-            ++b.row_idle;
-            cycles += timing_.trcd;
-        } else {
-            ++b.row_conflicts;
-            cycles += timing_.trp + timing_.trcd;
-        }
-        open_row_[a.bank] = a.row + 1;
+        cycles += activate(a.bank, a.row, b);
         if (is_read)
             cycles += timing_.cas_latency;
         const uint64_t beats = words_of(seg_end - 1) - words_of(pos) + 1;
@@ -254,9 +224,28 @@ SdramBurst Sdram::access(uint64_t earliest_cycle, uint64_t offset, uint64_t byte
         cycles += beats;
         pos = seg_end;
     }
-    b.end_cycle = start + cycles;
-    busy_until_ = b.end_cycle;
+    return finish(b, cycles);
+}
 
+uint64_t Sdram::activate(uint32_t bank, uint32_t row, SdramBurst& b) {
+    uint32_t& open = open_row_[bank];
+    uint64_t cycles = 0;
+    if (open == row + 1) {
+        ++b.row_hits;
+    } else if (open == 0) {
+        ++b.row_idle;
+        cycles = timing_.trcd;
+    } else {
+        ++b.row_conflicts;
+        cycles = timing_.trp + timing_.trcd;
+    }
+    open = row + 1;
+    return cycles;
+}
+
+SdramBurst Sdram::finish(SdramBurst& b, uint64_t cycles) {
+    b.end_cycle = b.start_cycle + cycles;
+    busy_until_ = b.end_cycle;
     ++stats_.bursts;
     stats_.row_hits += b.row_hits;
     stats_.row_idle += b.row_idle;

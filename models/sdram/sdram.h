@@ -104,6 +104,11 @@ public:
 
 private:
     void refresh_until(uint64_t& start_cycle);
+    // One row segment of burst b: opens `row` in `bank` (counting a hit, an idle bank or a
+    // conflict in b) and returns the activation cycles.
+    uint64_t activate(uint32_t bank, uint32_t row, SdramBurst& b);
+    // Ends b `cycles` after its start: the bus timeline and the statistics.
+    SdramBurst finish(SdramBurst& b, uint64_t cycles);
     // Division by the bus width, the row size and the bank count: shifts when they are
     // powers of two (every DM642 configuration), divisions otherwise. access() runs once per
     // burst, so the divisions were a visible share of a run.
