@@ -22,13 +22,24 @@ dm642_target(guard_pipeline)
 # The reference counts are those of the Release build; a sanitized or Debug build runs other
 # instructions, so there the guard is not registered.
 if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT DM642_SANITIZE)
+    set(guard ${CMAKE_CURRENT_SOURCE_DIR}/callgrind_guard.sh)
+    set(reference ${CMAKE_CURRENT_SOURCE_DIR}/guard_reference.txt)
     add_test(NAME speed.callgrind_pipeline
-             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/callgrind_guard.sh $<TARGET_FILE:guard_pipeline>
-                     ${CMAKE_CURRENT_SOURCE_DIR}/guard_reference.txt tsukuba)
+             COMMAND ${guard} ${reference} tsukuba *measured_run* $<TARGET_FILE:guard_pipeline> 0
+                     -- $<TARGET_FILE:guard_pipeline> tsukuba pipeline)
     # The portable SSE2 path too, which CPUs with AVX2 never take by themselves.
     add_test(NAME speed.callgrind_pipeline_portable
-             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/callgrind_guard.sh $<TARGET_FILE:guard_pipeline>
-                     ${CMAKE_CURRENT_SOURCE_DIR}/guard_reference.txt tsukuba portable)
+             COMMAND ${guard} ${reference} tsukuba-portable *measured_run*
+                     $<TARGET_FILE:guard_pipeline> 0 -- $<TARGET_FILE:guard_pipeline> tsukuba
+                     portable)
+    # The whole platform: four frames of traces/default (three ranged), everything inside
+    # sc_start (cameras, video ports, EDMA, EMIF, SDRAM, firmware, kernels, the scheduler).
+    # Exit 1: the default scenario's verdict is FAIL (63 ms frames against the 39 ms budget).
+    add_test(NAME speed.callgrind_platform
+             COMMAND ${guard} ${reference} platform-default sc_core::sc_start*
+                     $<TARGET_FILE:guard_pipeline> 1 -- $<TARGET_FILE:dm642tb> run
+                     ${PROJECT_SOURCE_DIR}/traces/default/scenario.yaml --set run.trace=false
+                     --set run.frames=4 --out @WORK@)
     set_tests_properties(speed.callgrind_pipeline speed.callgrind_pipeline_portable
-                         PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+                         speed.callgrind_platform PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
