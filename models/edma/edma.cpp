@@ -605,15 +605,16 @@ void Edma::run_burst(Request& r, sc_time& delay) {
         r.error = true;
         return;
     }
-    // Element order differs when exactly one side walks downwards.
+    // Element order differs when exactly one side walks downwards; otherwise the read's
+    // buffer is written as it is.
+    uint8_t* written = read_buf_.data();
     if ((r.src.elem_step < 0) != (r.dst.elem_step < 0) && k > 1) {
         for (uint32_t j = 0; j < k; ++j) {
             std::memcpy(&write_buf_[(k - 1 - j) * es], &read_buf_[j * es], es);
         }
-    } else {
-        std::memcpy(write_buf_.data(), read_buf_.data(), bytes);
+        written = write_buf_.data();
     }
-    prepare(write_tx_, write_ext_, r.dst, tlm::TLM_WRITE_COMMAND, write_buf_.data());
+    prepare(write_tx_, write_ext_, r.dst, tlm::TLM_WRITE_COMMAND, written);
     out->b_transport(write_tx_, delay);
     if (!write_tx_.is_response_ok()) {
         r.error = true;

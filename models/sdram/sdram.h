@@ -104,6 +104,9 @@ public:
 
 private:
     void refresh_until(uint64_t& start_cycle);
+    // Cycles to open `row` in a bank whose open_row_ entry is `open`: 0 on a row hit, tRCD in
+    // a precharged bank, tRP + tRCD on a conflict (access() and burst_cycles() agree by this).
+    uint64_t activation_cycles(uint32_t open, uint32_t row) const;
     // One row segment of burst b: opens `row` in `bank` (counting a hit, an idle bank or a
     // conflict in b) and returns the activation cycles.
     uint64_t activate(uint32_t bank, uint32_t row, SdramBurst& b);

@@ -162,10 +162,9 @@ private:
         uint64_t lines_per_field = 1;
     };
     LineFillWindow line_fill_window(const FrameResult& pair) const;
-    // Reads `count` L2 lines of the window through the EMIF as the L2 controller would; returns
-    // the stall cycles they cost the task, which the caller then spends.
-    // Issues the fills at simulated time `at` (>= now: a slice run ahead), returns the stall
-    // in CPU cycles from `at`.
+    // Reads `count` L2 lines of the window through the EMIF as the L2 controller would,
+    // arriving at simulated time `at` (>= now: later for a slice run ahead); returns the stall
+    // in CPU cycles from `at`, which the caller then spends.
     uint64_t issue_line_fills(TaskContext& ctx, uint64_t count, const LineFillWindow& window,
                               const sc_core::sc_time& at);
     cv::Mat read_field(TaskContext& ctx, unsigned camera, unsigned buffer);
