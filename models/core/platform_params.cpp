@@ -189,6 +189,12 @@ ParamSchema build_schema() {
               "two pieces of its computation; larger batches mean fewer scheduler switches "
               "(a faster run) but fills that claim the EMIF in longer runs ahead of the EDMA",
               "testbench switch: speed against fidelity, measured in docs/firmware.md"));
+    s.add(choice("run.fidelity", T::kChoice, "burst", "", {"burst", "field"},
+                 "capture-path timing: burst = every EDMA burst, FIFO level and L2 line fill "
+                 "timed through the EMIF; field = each camera field moved by one EDMA transfer "
+                 "when it completes, line fills charged by the idle-bus estimate, FIFO overruns "
+                 "not evaluated (a faster run for sweeps that do not study the memory system)",
+                 "testbench switch: speed against fidelity, measured in docs/performance.md"));
     s.add(num("budget.frame_ms", T::kDouble, "39", "ms", 0.001, 1e6,
               "ranging time budget per frame", "paper 4.2 Table 3 (about 39 ms)"));
     s.add(num("run.frames", T::kInt, "0", "frames", 0, 1000000,

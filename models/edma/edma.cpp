@@ -21,6 +21,7 @@ EdmaConfig EdmaConfig::from_config(const Config& config) {
     c.tr_latency_cycles = static_cast<uint32_t>(config.get_int("edma.tr_latency_cycles"));
     c.burst_overhead_cycles = static_cast<uint32_t>(config.get_int("edma.burst_overhead_cycles"));
     c.enabled = config.get_bool("edma.enabled");
+    c.merge_requests = config.get_string("run.fidelity") == "field";
     return c;
 }
 
@@ -277,6 +278,10 @@ void Edma::write_esr(uint64_t set_bits) {
 void Edma::write_ecr(uint64_t clear_bits) {
     er_ &= ~clear_bits;
     forced_ &= ~clear_bits;
+    for (unsigned ch = 0; ch < kEdmaChannels; ++ch) {
+        if ((clear_bits >> ch) & 1u)
+            backlog_[ch] = 0;
+    }
     mirror();
 }
 
@@ -309,7 +314,11 @@ void Edma::latch_event(unsigned channel, bool forced, bool chained) {
     if (chained)
         ++s.chained_events;
     const uint64_t bit = 1ull << channel;
-    if (er_ & bit) {
+    if ((er_ & bit) && config_.merge_requests) {
+        // A field's events arrive together here, an artefact of the field-level video port
+        // (on the hardware they are a line apart): kept, and joined to the channel's TR.
+        ++backlog_[channel];
+    } else if (er_ & bit) {
         // ER is one bit per channel: an event on a still-pending channel is lost.
         ++s.missed_events;
     } else {
@@ -337,13 +346,20 @@ void Edma::try_submit(unsigned channel) {
     if (!(eer_ & bit) && !(forced_ & bit))
         return;
     const unsigned q = queue_of(param_word(channel * kEdmaEntryBytes / 4));
-    if (queues_[q].size() >= queue_capacity(q)) {
+    const bool joins_back = config_.merge_requests && !queues_[q].empty() &&
+                            queues_[q].back().channel == channel && !queues_[q].back().started &&
+                            !queues_[q].back().final;
+    if (queues_[q].size() >= queue_capacity(q) && !joins_back) {
         ++queue_stats_[q].blocked;  // retried when a TR of this queue finishes
         return;
     }
     er_ &= ~bit;
     forced_ &= ~bit;
     submit_channel(channel);
+    // Events kept while ER was set (run.fidelity=field) follow at once: they join the TR
+    // just queued, so the whole backlog needs no further queue slot.
+    for (; backlog_[channel] > 0; --backlog_[channel])
+        submit_channel(channel);
 }
 
 void Edma::retry_pending() {
@@ -502,9 +518,25 @@ void Edma::submit_qdma() {
     mirror();
 }
 
+bool Edma::merge_into(Request& back, const Request& r) {
+    const bool mergeable =
+        !back.started && !back.final && !back.qdma && !r.qdma && back.channel == r.channel &&
+        back.lines == 1 && r.lines == 1 && back.esize == r.esize && back.src.start == r.src.start &&
+        back.src.elem_step == 0 && r.src.elem_step == 0 && back.dst.elem_step == back.esize &&
+        r.dst.elem_step == r.esize && r.dst.start == back.dst.start + back.elements * back.esize;
+    if (!mergeable)
+        return false;
+    back.elements += r.elements;
+    back.final = r.final;
+    back.opt = r.opt;  // the completion code the joined TR posts
+    return true;
+}
+
 void Edma::push_request(Request r) {
     r.submit_time = sc_time_stamp();
     const unsigned q = r.queue;
+    if (config_.merge_requests && !queues_[q].empty() && merge_into(queues_[q].back(), r))
+        return;
     queues_[q].push_back(std::move(r));
     queue_stats_[q].max_length = std::max<uint64_t>(queue_stats_[q].max_length, queues_[q].size());
     work_event_.notify(sc_core::SC_ZERO_TIME);
@@ -564,7 +596,8 @@ void Edma::tc_thread() {
 void Edma::run_burst(Request& r, sc_time& delay) {
     const uint32_t es = r.esize;
     const uint32_t remaining = r.elements - r.element;
-    uint32_t k = std::max<uint32_t>(1u, config_.burst_bytes / es);
+    uint32_t k =
+        config_.merge_requests ? remaining : std::max<uint32_t>(1u, config_.burst_bytes / es);
     k = std::min(k, remaining);
     if (!streams_contiguously(r.src.elem_step, es) || !streams_contiguously(r.dst.elem_step, es)) {
         k = 1;  // scattered elements (index mode): one element per transaction

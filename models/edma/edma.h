@@ -53,9 +53,14 @@ struct EdmaConfig {
     // edma.enabled: when false, events are latched in ER (and counted as missed when one is
     // already pending) but no TR is ever submitted.
     bool enabled = true;
+    // run.fidelity=field: a TR that continues the channel's last queued, not yet started TR
+    // (same source, destination right after it, neither the transfer's final TR) joins it,
+    // and the TC moves a whole TR in one read and one write. The video port then raises a
+    // field's sync events together, and each field goes out as one transfer.
+    bool merge_requests = false;
 
     // Reads cpu.clock_mhz, edma.clock_divider, edma.burst_bytes, edma.tr_latency_cycles,
-    // edma.burst_overhead_cycles, edma.enabled.
+    // edma.burst_overhead_cycles, edma.enabled, run.fidelity.
     static EdmaConfig from_config(const Config& config);
 };
 
@@ -251,6 +256,8 @@ private:
     void submit_channel(unsigned channel);
     void submit_qdma();
     void push_request(Request r);
+    // run.fidelity=field: joins r to `back` when it continues it (EdmaConfig::merge_requests).
+    static bool merge_into(Request& back, const Request& r);
     unsigned queue_of(uint32_t opt_word) const;
 
     void mirror();
@@ -263,6 +270,8 @@ private:
     uint64_t er_ = 0, eer_ = 0, cipr_ = 0, cier_ = 0, ccer_ = 0, epr_ = 0;
     uint64_t forced_ = 0;  // ER bits set by ESR or a chain: submitted regardless of EER
     std::array<sc_core::sc_time, kEdmaChannels> event_time_{};
+    // run.fidelity=field: events that found their ER bit set, submitted with the next TR.
+    std::array<uint32_t, kEdmaChannels> backlog_{};
 
     RegPair cipr_regs_, cier_regs_, ccer_regs_, er_regs_, eer_regs_, ecr_regs_, esr_regs_,
         epr_regs_;

@@ -59,6 +59,7 @@ VideoPort::Settings VideoPort::Settings::from_config(const Config& config, unsig
     Settings s;
     s.port = port;
     s.fifo_bytes = static_cast<uint32_t>(config.get_int("vp.fifo_bytes"));
+    s.field_level = config.get_string("run.fidelity") == "field";
     return s;
 }
 
@@ -192,6 +193,8 @@ void VideoPort::advance(uint64_t cycle, bool raise) {
 }
 
 void VideoPort::raise_events() {
+    if (settings_.field_level)
+        return;  // raise_field_events() at the end of each field
     for (unsigned i = 0; i < 3; ++i) {
         Fifo& f = fifos_[i];
         if (f.threshold == 0 || f.awaiting_service)
@@ -208,6 +211,8 @@ void VideoPort::raise_events() {
 }
 
 void VideoPort::reschedule() {
+    if (settings_.field_level)
+        return;  // events are raised per field (raise_field_events), nothing is timed
     std::optional<uint64_t> best;
     auto consider = [&best](std::optional<uint64_t> c) {
         if (c && (!best || *c < *best))
@@ -324,8 +329,23 @@ void VideoPort::start_field(bool field2) {
     capturing_ = want;
 }
 
+void VideoPort::raise_field_events() {
+    for (unsigned i = 0; i < 3; ++i) {
+        Fifo& f = fifos_[i];
+        if (f.threshold == 0)
+            continue;
+        const uint64_t due = f.accepted / f.threshold;
+        for (; f.events_issued < due; ++f.events_issued) {
+            ++stats_.events[i];
+            edma_event[i].pulse();
+        }
+    }
+}
+
 void VideoPort::complete_field() {
     if (capturing_) {
+        if (settings_.field_level)
+            raise_field_events();
         ++stats_.fields_captured;
         stats_.events_per_field.push_back(static_cast<uint32_t>(stats_.events[idx(VpFifo::kY)]) -
                                           field_events_start_);
@@ -356,6 +376,12 @@ void VideoPort::push_line(Fifo& fifo, const uint8_t* bytes, uint32_t count, uint
     // Every captured line starts on a doubleword boundary (S12): pad with zeros
     // (the pad value is an assumption).
     const uint32_t padded = round_up8(count);
+    if (settings_.field_level) {
+        fifo.data.append(bytes, count);
+        fifo.data.append_fill(padded - count, 0);
+        fifo.accepted += padded;
+        return;
+    }
     fifo.pending.append(bytes, count);
     fifo.pending.append_fill(padded - count, 0);
     fifo.schedule.push_back(Segment{first, period, last, padded});
@@ -453,6 +479,8 @@ void VideoPort::on_line(const uint8_t* bytes, size_t n, const sc_core::sc_time& 
             start_field(sav->decoded.f);
         }
         if (capturing_) {
+            if (field_lines_ == 0)
+                stats_.field_start_times.push_back(start);
             const size_t begin = sav->position + 4;
             const size_t stop = sav_index + 1 < codes.size() ? codes[sav_index + 1].position : n;
             capture_line(bytes + begin, stop > begin ? stop - begin : 0, c0 + begin);

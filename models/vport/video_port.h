@@ -104,7 +104,11 @@ public:
     struct Settings {
         unsigned port = 0;           // 0..2: VP0..VP2 (names and events only)
         uint32_t fifo_bytes = 5120;  // vp.fifo_bytes; split Y:Cb:Cr = 2:1:1
-        // Reads vp.fifo_bytes.
+        // run.fidelity=field: captured bytes enter the FIFOs at once, without a room limit,
+        // and a field's threshold events are all raised when the field completes (the EDMA
+        // joins them into one transfer). No FIFO level over time, so no overrun either.
+        bool field_level = false;
+        // Reads vp.fifo_bytes and run.fidelity.
         static Settings from_config(const Config& config, unsigned port);
     };
 
@@ -169,6 +173,9 @@ public:
         std::array<uint64_t, 3> events{};  // EDMA events raised per FIFO
         std::vector<uint32_t> events_per_field;  // Y events of each completed captured field
         std::vector<sc_core::sc_time> field_complete_times;
+        // Start of the first captured line of each captured field (its bytes reach the FIFO
+        // from here on; the race probe of run.fidelity=field needs it).
+        std::vector<sc_core::sc_time> field_start_times;
     };
     const Stats& stats() const { return stats_; }
 
@@ -227,6 +234,7 @@ private:
     void update_irq(uint32_t newly_set);
     void start_field(bool field2);
     void complete_field();
+    void raise_field_events();
     void capture_line(const uint8_t* active, size_t n_active, uint64_t first_active_cycle);
     void push_line(Fifo& fifo, const uint8_t* bytes, uint32_t count, uint64_t first,
                    uint64_t period, uint64_t last);

@@ -125,9 +125,10 @@ void validate(const json& r, const std::string& file) {
     const json& ft = v.object(s, "summary", "frame_time_ms");
     for (const char* k : {"mean", "max", "p99"})
         v.number(ft, "summary.frame_time_ms", k, true);
-    for (const char* k : {"frames", "fifo_overruns", "max_fifo_fill_bytes", "frames_dropped",
-                          "buffer_races", "cpu_load", "emif_utilization"})
+    for (const char* k : {"frames", "fifo_overruns", "frames_dropped", "buffer_races", "cpu_load",
+                          "emif_utilization"})
         v.number(s, "summary", k);
+    v.number(s, "summary", "max_fifo_fill_bytes", true);  // null at run.fidelity=field
     v.number(s, "summary", "range_error_pct", true);
     const json& frames = v.array(r, "", "frames");
     for (size_t i = 0; i < frames.size(); ++i) {

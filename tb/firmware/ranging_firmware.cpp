@@ -35,7 +35,11 @@ RangingFirmware::Config RangingFirmware::config_from(const dm642::Config& platfo
     c.pipeline.gauss_sigma = platform.get_double("algo.gauss_sigma");
     c.pipeline.edge_threshold = static_cast<int>(platform.get_int("algo.edge_threshold"));
     c.cost = cost_params_from_config(platform);
-    c.l2_fills_via_emif = platform.get_bool("c64x.l2_fills_via_emif");
+    // run.fidelity=field charges the idle-bus estimate: through the EMIF the fills would
+    // queue behind each field's single transfer (~0.2 ms of a busy bus), contention the
+    // burst-level run spreads over the field; measured in docs/performance.md.
+    c.field_level = platform.get_string("run.fidelity") == "field";
+    c.l2_fills_via_emif = platform.get_bool("c64x.l2_fills_via_emif") && !c.field_level;
     c.fills_per_slice = static_cast<unsigned>(platform.get_int("c64x.l2_fill_batch"));
     return c;
 }
@@ -129,6 +133,22 @@ void RangingFirmware::isr_body(TaskContext& ctx) {
     }
 }
 
+bool RangingFirmware::owned_while_field_arrived(unsigned camera, unsigned slot) const {
+    // At field level a field is written in one TR at its end; on the hardware its bytes reach
+    // the buffer from its first line on, so a pair released meanwhile was overwritten in use.
+    if (!fw_.field_level)
+        return false;
+    const std::vector<sc_core::sc_time>& starts = board_.vport(camera).stats().field_start_times;
+    if (starts.empty())
+        return false;
+    const sc_core::sc_time from = starts.back();
+    for (auto it = ownership_.rbegin(); it != ownership_.rend() && it->end > from; ++it) {
+        if (it->camera == camera && it->buffer == slot)
+            return true;
+    }
+    return false;
+}
+
 void RangingFirmware::on_tr(const EdmaTrRecord& r) {
     if (r.channel >= 64 || channel_camera_[r.channel] < 0 || r.error)
         return;
@@ -142,7 +162,7 @@ void RangingFirmware::on_tr(const EdmaTrRecord& r) {
     }
     const uint64_t field = probe_fields_[r.channel];
     const auto slot = static_cast<unsigned>(field % fifo->buffers.size());
-    if (owned_[cam] == static_cast<int>(slot))
+    if (owned_[cam] == static_cast<int>(slot) || (r.final && owned_while_field_arrived(cam, slot)))
         races_.push_back({cam, slot, r.channel, r.end_time});
     if (!r.final)
         return;

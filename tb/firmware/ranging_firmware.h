@@ -102,6 +102,8 @@ public:
         // compete with the capture EDMA and the background traffic (c64x.l2_fills_via_emif);
         // off: charge the cost model's idle-bus estimate instead.
         bool l2_fills_via_emif = true;
+        // run.fidelity=field: each field reaches its buffer as one TR when it completes.
+        bool field_level = false;
         // Line fills issued back to back before the kernel's next piece of computation
         // (c64x.l2_fill_batch). The EMIF serves b_transport reservations in call order, so a
         // long batch would claim the bus ahead of masters that arrive meanwhile; small
@@ -168,6 +170,9 @@ private:
     uint64_t issue_line_fills(TaskContext& ctx, uint64_t count, const LineFillWindow& window,
                               const sc_core::sc_time& at);
     cv::Mat read_field(TaskContext& ctx, unsigned camera, unsigned buffer);
+    // run.fidelity=field: whether the task owned `slot` of `camera` at any time since the
+    // camera's last captured field began (the span its bytes took on the hardware).
+    bool owned_while_field_arrived(unsigned camera, unsigned slot) const;
     void on_tr(const EdmaTrRecord& record);
     uint64_t hwi_cycles() const;
 

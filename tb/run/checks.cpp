@@ -13,7 +13,7 @@ double ms(const sc_core::sc_time& t) {
 }
 
 CheckResult check_budget(const RunObservations& obs) {
-    CheckResult c{"budget", true, "", {}};
+    CheckResult c{"budget", true, true, "", {}};
     uint64_t over = 0;
     for (const FrameResult& f : obs.frames) {
         if (f.ranging_ms > obs.budget_ms) {
@@ -31,7 +31,12 @@ CheckResult check_budget(const RunObservations& obs) {
 }
 
 CheckResult check_overruns(const RunObservations& obs) {
-    CheckResult c{"fifo_overruns", true, "", {}};
+    CheckResult c{"fifo_overruns", true, true, "", {}};
+    if (!obs.fifo_levels_modelled) {
+        c.evaluated = false;
+        c.detail = "not evaluated: run.fidelity=field does not model FIFO levels over time";
+        return c;
+    }
     c.pass = obs.overruns.size() <= obs.max_overruns;
     c.detail = fmt::format("{} FIFOs overran (allowed {})", obs.overruns.size(), obs.max_overruns);
     if (!c.pass) {
@@ -44,7 +49,7 @@ CheckResult check_overruns(const RunObservations& obs) {
 }
 
 CheckResult check_drops(const RunObservations& obs) {
-    CheckResult c{"frames_dropped", true, "", {}};
+    CheckResult c{"frames_dropped", true, true, "", {}};
     c.pass = !obs.max_drops || obs.frames_dropped <= *obs.max_drops;
     c.detail = obs.max_drops
                    ? fmt::format("{} stereo pairs dropped (allowed {})", obs.frames_dropped,
@@ -67,7 +72,7 @@ CheckResult check_drops(const RunObservations& obs) {
 }
 
 CheckResult check_races(const RunObservations& obs) {
-    CheckResult c{"buffer_races", true, "", {}};
+    CheckResult c{"buffer_races", true, true, "", {}};
     c.pass = obs.races.size() <= obs.max_races;
     c.detail = fmt::format("{} buffer races (allowed {})", obs.races.size(), obs.max_races);
     if (!c.pass) {
@@ -165,7 +170,7 @@ std::vector<CheckResult> run_checks(const RunObservations& obs) {
     checks.push_back(check_drops(obs));
     checks.push_back(check_races(obs));
     if (obs.accuracy_pct) {
-        CheckResult c{"accuracy", true, "", {}};
+        CheckResult c{"accuracy", true, true, "", {}};
         double sum = 0;
         size_t n = 0;
         for (const auto& e : range_errors_pct(obs)) {

@@ -49,6 +49,7 @@ struct RunObservations {
     std::vector<FrameResult> frames;
     double budget_ms = 0;
     std::vector<FifoOverrun> overruns;
+    bool fifo_levels_modelled = true;  // false at run.fidelity=field
     uint64_t frames_dropped = 0;
     std::vector<BufferRace> races;
     // Per frame (same order as frames): the ground-truth distance, when the scenario has one.
@@ -67,6 +68,9 @@ struct RunObservations {
 struct CheckResult {
     std::string name;  // "budget", "fifo_overruns", "frames_dropped", "buffer_races", "accuracy"
     bool pass = true;
+    // false: the run's fidelity cannot see what the check looks for (run.fidelity=field and
+    // fifo_overruns); such a check passes and says so in `detail`
+    bool evaluated = true;
     std::string detail;                 // one line for report.json
     std::vector<std::string> failures;  // one line per failure: component and time
 };

@@ -91,7 +91,7 @@ nlohmann::json make_report_json(const RunObservations& obs, const std::vector<Ch
                     {"budget_ms", obs.budget_ms},
                     {"budget_pass", budget_pass},
                     {"fifo_overruns", obs.overruns.size()},
-                    {"max_fifo_fill_bytes", totals.max_fifo_fill_bytes},
+                    {"max_fifo_fill_bytes", optional_json(totals.max_fifo_fill_bytes)},
                     {"frames_dropped", obs.frames_dropped},
                     {"buffer_races", obs.races.size()},
                     {"range_error_pct", optional_json(mean_error)},
@@ -126,8 +126,11 @@ nlohmann::json make_report_json(const RunObservations& obs, const std::vector<Ch
     json check_list = json::array();
     for (const CheckResult& c : checks) {
         json failures = c.failures;
-        check_list.push_back(
-            {{"name", c.name}, {"pass", c.pass}, {"detail", c.detail}, {"failures", failures}});
+        check_list.push_back({{"name", c.name},
+                              {"pass", c.pass},
+                              {"evaluated", c.evaluated},
+                              {"detail", c.detail},
+                              {"failures", failures}});
     }
     json host_json = {{"wall_s", host.wall_s},
                       {"sim_s", host.sim_s},
@@ -205,9 +208,13 @@ std::string make_report_md(const nlohmann::json& r) {
                       r["verdict"]["exit_code"].get<int>(),
                       r["verdict"]["scenario_expects_exit_code"].get<int>());
     md += "## Checks\n\n| check | pass | detail |\n|---|---|---|\n";
-    for (const auto& c : r["checks"])
-        md += fmt::format("| {} | {} | {} |\n", c["name"].get<std::string>(),
-                          c["pass"].get<bool>() ? "yes" : "**no**", c["detail"].get<std::string>());
+    for (const auto& c : r["checks"]) {
+        const char* pass = !c.value("evaluated", true) ? "not evaluated"
+                           : c["pass"].get<bool>()     ? "yes"
+                                                       : "**no**";
+        md += fmt::format("| {} | {} | {} |\n", c["name"].get<std::string>(), pass,
+                          c["detail"].get<std::string>());
+    }
     md += "\n## Summary\n\n| quantity | value |\n|---|---|\n";
     md += fmt::format("| frames ranged | {} |\n", s["frames"].get<uint64_t>());
     md += fmt::format("| frame time mean / max / p99 (ms) | {} / {} / {} |\n",
@@ -216,8 +223,14 @@ std::string make_report_md(const nlohmann::json& r) {
                       num(s["frame_time_ms"]["p99"], "{:.3f}"));
     md += fmt::format("| budget (ms) | {:.3f} ({}) |\n", s["budget_ms"].get<double>(),
                       s["budget_pass"].get<bool>() ? "met" : "exceeded");
-    md += fmt::format("| FIFO overruns | {} |\n", s["fifo_overruns"].get<uint64_t>());
-    md += fmt::format("| max FIFO fill (bytes) | {} |\n", s["max_fifo_fill_bytes"].get<uint64_t>());
+    md += fmt::format("| FIFO overruns | {} |\n",
+                      s["max_fifo_fill_bytes"].is_null()
+                          ? std::string("not modelled (run.fidelity=field)")
+                          : std::to_string(s["fifo_overruns"].get<uint64_t>()));
+    md += fmt::format("| max FIFO fill (bytes) | {} |\n",
+                      s["max_fifo_fill_bytes"].is_null()
+                          ? std::string("not modelled (run.fidelity=field)")
+                          : std::to_string(s["max_fifo_fill_bytes"].get<uint64_t>()));
     md += fmt::format("| stereo pairs dropped | {} |\n", s["frames_dropped"].get<uint64_t>());
     md += fmt::format("| buffer races | {} |\n", s["buffer_races"].get<uint64_t>());
     md += fmt::format("| range error (%) | {} |\n", num(s["range_error_pct"], "{:.3f}"));

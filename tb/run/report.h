@@ -8,12 +8,15 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
 #include "tb/run/checks.h"
 
 namespace dm642 {
 
 struct RunSummaryInputs {
-    uint64_t max_fifo_fill_bytes = 0;
+    // none at run.fidelity=field, which does not model FIFO levels over time
+    std::optional<uint64_t> max_fifo_fill_bytes;
     double cpu_load = 0;
     double emif_utilization = 0;
 };

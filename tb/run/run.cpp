@@ -57,12 +57,33 @@ double peak_rss_mb() {
 
 }  // namespace
 
+namespace {
+
+// The faults that act on FIFO and EDMA timing have nothing to act on at field level; the
+// camera-side ones (BT.656 errors, sync loss, frame drops) still apply.
+void refuse_timing_faults_at_field_level(const Scenario& scenario) {
+    for (const Fault& f : scenario.faults) {
+        if (f.type == FaultType::kFifoStall || f.type == FaultType::kEdmaDisabled ||
+            f.type == FaultType::kEdmaStarved) {
+            throw InputError(scenario.path + ": faults: " + fault_type_name(f.type) + " at " +
+                             f.where +
+                             " acts on FIFO and EDMA timing, which run.fidelity=field does not "
+                             "model (use run.fidelity=burst)");
+        }
+    }
+}
+
+}  // namespace
+
 int run_scenario(const RunOptions& options) {
     // The kernel's banner would go to stdout on first use; the run's output is its files.
     setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 1);
     const Scenario scenario = load_scenario(options.scenario_path);
     const Config config = make_run_config(scenario, options.set_assignments);
 
+    const bool field_level = config.get_string("run.fidelity") == "field";
+    if (field_level)
+        refuse_timing_faults_at_field_level(scenario);
     const int64_t run_frames = config.get_int("run.frames");
     const uint64_t frames =
         run_frames > 0 ? static_cast<uint64_t>(run_frames) : scenario.frames.count;
@@ -180,8 +201,10 @@ int run_scenario(const RunOptions& options) {
         }
     }
 
+    // At field level the FIFOs hold whole fields and have no level over time to plot.
     FifoFillLog fill_log;
-    fill_log.attach(board, Board::kCameras);
+    if (!field_level)
+        fill_log.attach(board, Board::kCameras);
 
     // timeline.json and waves.vcd: listens to the board and the firmware from t = 0.
     TraceRecorder trace(board, firmware, config);
@@ -226,6 +249,7 @@ int run_scenario(const RunOptions& options) {
 
     // --- Observations for the checkers
     obs.budget_ms = config.get_double("budget.frame_ms");
+    obs.fifo_levels_modelled = !field_level;
     uint64_t max_fill = 0;
     for (unsigned p = 0; p < Board::kVideoPorts; ++p) {
         VideoPort& vp = board.vport(p);
@@ -303,7 +327,8 @@ int run_scenario(const RunOptions& options) {
     }
 
     RunSummaryInputs totals;
-    totals.max_fifo_fill_bytes = max_fill;
+    if (obs.fifo_levels_modelled)
+        totals.max_fifo_fill_bytes = max_fill;
     totals.cpu_load = board.cpu().load();
     totals.emif_utilization = board.emif().utilization();
     // The native kernels on the first ranged pair, for the cost split per frame.

@@ -4,6 +4,8 @@
 // the FIFO windows through the Bus into SDRAM, linked through a ring of two field buffers.
 // Three frames: buffer A ends with frame 2, buffer B with frame 1, bit-exact against the
 // video port's documented processing; no overrun, no underflow, no missed EDMA event.
+// The same bench at run.fidelity=field: the same bytes in the same buffers, each field one
+// transfer raised when the field completes.
 #include <gtest/gtest.h>
 
 #include <tlm_utils/simple_initiator_socket.h>
@@ -66,16 +68,22 @@ public:
 
 }  // namespace
 
-TEST(EdmaVport, ThreeFramesCaptureThroughLinkedChannelsIntoARingOfTwoBuffers) {
+namespace {
+
+void capture_three_frames(const std::string& fidelity) {
     Config cfg;
+    cfg.set("run.fidelity", fidelity, "test");
+    const bool field_level = fidelity == "field";
     const ClockDomain bus_clock("bus", 150'000'000);
     const EdmaConfig ecfg = EdmaConfig::from_config(cfg);
+    ASSERT_EQ(ecfg.merge_requests, field_level);
     const ClockDomain edma_clock("edma", ecfg.clock_hz);
     const ClockDomain sdram_clock("sdram", 133'000'000);
     Bus bus("bus");
     Edma edma("edma", edma_clock, ecfg);
-    VideoPort vp0("vp0", bus_clock,
-                  VideoPort::Settings{0, static_cast<uint32_t>(cfg.get_int("vp.fifo_bytes"))});
+    const VideoPort::Settings vp_settings = VideoPort::Settings::from_config(cfg, 0);
+    ASSERT_EQ(vp_settings.field_level, field_level);
+    VideoPort vp0("vp0", bus_clock, vp_settings);
     vp0.program_capture(cfg);
     test::ByteMemory sdram("sdram", 4u << 20, sdram_clock, 5, 8);
     RegisterPorts regs("regs");
@@ -162,8 +170,36 @@ TEST(EdmaVport, ThreeFramesCaptureThroughLinkedChannelsIntoARingOfTwoBuffers) {
             EXPECT_EQ(bad, 0u) << "buffer " << b << " fifo " << i;
         }
     }
+    if (field_level) {
+        // One TR per field and FIFO, completing after the field's last line: its events were
+        // all raised then. (A TR that found its queue full would leave the rest for a second.)
+        for (unsigned i = 0; i < 3; ++i) {
+            const EdmaChannelStats& s = edma.channel_stats(16 + i);
+            EXPECT_GE(s.requests, kFrames) << i;
+            EXPECT_LE(s.requests, 2 * kFrames) << i;
+        }
+        const std::vector<sc_core::sc_time>& done = vp0.stats().field_complete_times;
+        ASSERT_EQ(done.size(), kFrames);
+        for (uint64_t k = 0; k < kFrames; ++k) {
+            EXPECT_GE(irq.times[3 * k], done[k]) << k;
+            EXPECT_GT(done[k], vp0.stats().field_start_times[k]) << k;
+        }
+        return;
+    }
     const double max_start_us = edma.channel_stats(16).max_start_latency.to_seconds() * 1e6;
     std::printf("VP0 capture: Y event -> first FIFO read max %.3f us, peak Y FIFO fill %u B\n",
                 max_start_us, vp0.peak_fill(VpFifo::kY));
     EXPECT_LT(max_start_us, 5.0);
+    for (unsigned i = 0; i < 3; ++i)
+        EXPECT_EQ(edma.channel_stats(16 + i).requests, kFrames * kLines) << i;
+}
+
+}  // namespace
+
+TEST(EdmaVport, ThreeFramesCaptureThroughLinkedChannelsIntoARingOfTwoBuffers) {
+    capture_three_frames("burst");
+}
+
+TEST(EdmaVport, AtFieldLevelEachFieldIsOneTransferOfTheSameBytes) {
+    capture_three_frames("field");
 }

@@ -271,5 +271,88 @@ TEST(RunCli, TraceOffWritesNeitherFileAndRemovesAnEarlierRunsFiles) {
     EXPECT_FALSE(fs::exists(out / "waves.vcd"));
 }
 
+// run.fidelity=field against the burst-level run on traces/simple: the same pixels reach the
+// buffers, so every ranged frame finds the same features, points and distance; the frame times
+// differ by the line-fill estimate (+0.7% measured, docs/performance.md), and the field level
+// needs several times fewer delta cycles (8x measured; a count, not a time).
+TEST(RunCli, FieldFidelityRangesTheSameFramesAsBurstWithFrameTimesWithinOnePointFivePercent) {
+    const std::string scenario = std::string(DM642_SOURCE_DIR) + "/traces/simple/scenario.yaml";
+    nlohmann::json report[2];
+    int exit_code[2] = {0, 0};
+    const char* levels[2] = {"burst", "field"};
+    for (int i = 0; i < 2; ++i) {
+        const fs::path out = fresh_dir(std::string("fidelity_") + levels[i]);
+        const RunResult r =
+            run_dm642tb({"run", scenario, "--set", "run.frames=4", "--set", "run.trace=false",
+                         "--set", std::string("run.fidelity=") + levels[i], "--out", out.string()},
+                        std::string("fidelity_") + levels[i]);
+        ASSERT_TRUE(fs::exists(out / "report.json")) << r.err;
+        exit_code[i] = r.exit_code;
+        report[i] = nlohmann::json::parse(slurp((out / "report.json").string()));
+    }
+    const nlohmann::json& burst = report[0];
+    const nlohmann::json& field = report[1];
+    EXPECT_EQ(exit_code[0], exit_code[1]);
+    ASSERT_EQ(burst["frames"].size(), field["frames"].size());
+    ASSERT_GE(burst["frames"].size(), 2u);
+    for (size_t k = 0; k < burst["frames"].size(); ++k) {
+        const nlohmann::json& b = burst["frames"][k];
+        const nlohmann::json& f = field["frames"][k];
+        EXPECT_EQ(b["field"], f["field"]) << k;
+        EXPECT_EQ(b["features"], f["features"]) << k;
+        EXPECT_EQ(b["valid_points"], f["valid_points"]) << k;
+        EXPECT_EQ(b["distance_cm"], f["distance_cm"]) << k;
+        const double ratio = f["ranging_ms"].get<double>() / b["ranging_ms"].get<double>();
+        EXPECT_NEAR(ratio, 1.0, 0.015) << k;
+    }
+    ASSERT_EQ(burst["checks"].size(), field["checks"].size());
+    for (size_t c = 0; c < burst["checks"].size(); ++c) {
+        const nlohmann::json& b = burst["checks"][c];
+        const nlohmann::json& f = field["checks"][c];
+        ASSERT_EQ(b["name"], f["name"]);
+        EXPECT_TRUE(b["evaluated"].get<bool>());
+        if (f["name"] == "fifo_overruns") {
+            EXPECT_FALSE(f["evaluated"].get<bool>());
+            continue;
+        }
+        EXPECT_TRUE(f["evaluated"].get<bool>()) << f["name"];
+        EXPECT_EQ(b["pass"], f["pass"]) << f["name"];
+    }
+    EXPECT_TRUE(burst["summary"]["max_fifo_fill_bytes"].is_number());
+    EXPECT_TRUE(field["summary"]["max_fifo_fill_bytes"].is_null());
+    EXPECT_LT(4 * field["host"]["speed"]["delta_cycles"].get<uint64_t>(),
+              burst["host"]["speed"]["delta_cycles"].get<uint64_t>());
+}
+
+// traces/default overwrites buffers in use from its eighth frame on (63 ms ranging against
+// a ring of three fields). At field level a field is written in one transfer at its end, after
+// the task may have released the buffer: the probe still counts the race, because the
+// field's bytes reached the buffer from its first line on.
+TEST(RunCli, FieldFidelityStillFindsTheBufferRacesOfTheDefaultTrace) {
+    for (const char* level : {"burst", "field"}) {
+        const fs::path out = fresh_dir(std::string("races_") + level);
+        const RunResult r = run_dm642tb(
+            {"run", kDefaultScenario, "--set", "run.frames=12", "--set", "run.trace=false", "--set",
+             std::string("run.fidelity=") + level, "--out", out.string()},
+            std::string("races_") + level);
+        ASSERT_TRUE(fs::exists(out / "report.json")) << r.err;
+        const nlohmann::json report = nlohmann::json::parse(slurp((out / "report.json").string()));
+        EXPECT_GT(report["summary"]["buffer_races"].get<uint64_t>(), 0u) << level;
+    }
+}
+
+TEST(RunCli, FieldFidelityRefusesFaultsThatActOnFifoAndEdmaTiming) {
+    const fs::path out = fresh_dir("fidelity_faults");
+    const RunResult r =
+        run_dm642tb({"run", std::string(DM642_SOURCE_DIR) + "/traces/starved/scenario.yaml",
+                     "--set", "run.fidelity=field", "--out", out.string()},
+                    "fidelity_faults");
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("edma_starved"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("run.fidelity=field"), std::string::npos) << r.err;
+    EXPECT_EQ(count_lines(r.err), 1u) << r.err;
+    EXPECT_FALSE(fs::exists(out / "report.json"));
+}
+
 }  // namespace
 }  // namespace dm642
