@@ -363,10 +363,11 @@ void Edma::try_submit(unsigned channel) {
 }
 
 void Edma::retry_pending() {
-    for (unsigned ch = 0; ch < kEdmaChannels; ++ch) {
-        if ((er_ >> ch) & 1u)
-            try_submit(ch);
-    }
+    // Lowest channel first, as a scan of ER would; a submission clears only its own bit and
+    // sets none, so walking the bits set at the start is the same scan without the 64 tests
+    // (this runs after every TR).
+    for (uint64_t pending = er_; pending != 0; pending &= pending - 1)
+        try_submit(static_cast<unsigned>(__builtin_ctzll(pending)));
 }
 
 namespace {

@@ -14,13 +14,15 @@ a few repetitions each, and prints medians from report.json `host` (see docs/per
 
 Usage: tests/bench/sim_speed.py [--bin build/release/bin/dm642tb]
        [--scenario traces/default/scenario.yaml] [--frames 25,100,400] [--reps 3]
-       [--baseline-bin OLD_dm642tb]
+       [--baseline-bin OLD_dm642tb] [--set NAME=VALUE ...] [--baseline-set NAME=VALUE ...]
 
 With --baseline-bin, each run of --bin is paired with a run of the baseline binary right
 before it (same size, same repetition), so both meet the same machine state; it prints both
 tables and, per size, the median over the pairs of new/baseline simulation CPU time. On
 these VMs, which drift between a fast and a slow state, that paired ratio is the comparison
-to quote, not the difference of two medians.
+to quote, not the difference of two medians. --set and --baseline-set pass parameter
+assignments to the runs of --bin and of the baseline: the same binary at two settings, e.g.
+`--baseline-bin B --bin B --set run.fidelity=field`, is compared the same way.
 """
 import argparse
 import json
@@ -52,10 +54,12 @@ def scenario_for(scenario, frames, tmp_paths):
     return path
 
 
-def run_once(binary, scenario, frames, out_dir):
+def run_once(binary, scenario, frames, out_dir, assignments=()):
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    proc = subprocess.run([binary, "run", scenario, "--set", f"run.frames={frames}", "--out",
-                           out_dir], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    extra = [arg for a in assignments for arg in ("--set", a)]
+    proc = subprocess.run([binary, "run", scenario, "--set", f"run.frames={frames}", *extra,
+                           "--out", out_dir], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                          text=True)
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if proc.returncode not in (0, 1):
         sys.exit(f"sim_speed: {binary} exited {proc.returncode}: {proc.stderr.strip()[-500:]}")
@@ -113,6 +117,10 @@ def main():
     ap.add_argument("--reps", type=int, default=3)
     ap.add_argument("--baseline-bin", default=None,
                     help="a second dm642tb, run right before each run of --bin")
+    ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                    help="parameter assignment for the runs of --bin (repeatable)")
+    ap.add_argument("--baseline-set", action="append", default=[], metavar="NAME=VALUE",
+                    help="parameter assignment for the runs of --baseline-bin (repeatable)")
     args = ap.parse_args()
     counts = [int(x) for x in args.frames.split(",")]
     results = {}
@@ -126,9 +134,10 @@ def main():
                 for n in counts:
                     if args.baseline_bin:
                         row = run_once(args.baseline_bin, scenarios[n], n,
-                                       os.path.join(tmp, f"base_{n}_{rep}"))
+                                       os.path.join(tmp, f"base_{n}_{rep}"), args.baseline_set)
                         baseline.setdefault(n, []).append(row)
-                    row = run_once(args.bin, scenarios[n], n, os.path.join(tmp, f"{n}_{rep}"))
+                    row = run_once(args.bin, scenarios[n], n, os.path.join(tmp, f"{n}_{rep}"),
+                                   args.set)
                     results.setdefault(n, []).append(row)
                 print(f"sim_speed: repetition {rep + 1} of {args.reps} done", file=sys.stderr)
     finally:
