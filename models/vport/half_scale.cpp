@@ -1,9 +1,14 @@
 #include "models/vport/half_scale.h"
 
 #include <algorithm>
+#include <atomic>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
+#endif
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define DM642_HALF_SCALE_AVX2 1
 #endif
 
 namespace dm642 {
@@ -28,7 +33,60 @@ uint8_t clamped_output(const uint8_t* in, long last, long j) {
     return finish(sum);
 }
 
+#if defined(DM642_HALF_SCALE_AVX2)
+std::atomic<bool>& portable_forced() {
+    static std::atomic<bool> forced{false};
+    return forced;
+}
+
+bool use_avx2() {
+    static const bool has = __builtin_cpu_supports("avx2");
+    return has && !portable_forced().load(std::memory_order_relaxed);
+}
+
+// The SSE2 step below on 256-bit registers: sixteen outputs, lanes 0..7 in the low half and
+// 8..15 in the high half (16-bit lane arithmetic never crosses the halves), so only the final
+// pack needs the halves put back in order. Runs while the 32-byte load at input 2j + 2 stays
+// inside the line; returns the first output it did not write.
+__attribute__((target("avx2"))) long interior_avx2(const uint8_t* in, long j, long interior_end,
+                                                   long last, uint8_t* out) {
+    const __m256i low_byte = _mm256_set1_epi16(0x00FF);
+    const __m256i tap_side = _mm256_set1_epi16(static_cast<short>(kHalfScaleTaps[1]));
+    const __m256i tap_centre = _mm256_set1_epi16(static_cast<short>(kHalfScaleTaps[2]));
+    const __m256i tap_outer = _mm256_set1_epi16(static_cast<short>(-kHalfScaleTaps[0]));
+    const __m256i rounding = _mm256_set1_epi16(64);
+    for (; j + 16 <= interior_end && 2 * j + 33 <= last; j += 16) {
+        const __m256i before = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(in + 2 * j - 2));
+        const __m256i centre = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(in + 2 * j));
+        const __m256i after = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(in + 2 * j + 2));
+        const __m256i e0 = _mm256_and_si256(before, low_byte);
+        const __m256i o0 = _mm256_srli_epi16(before, 8);
+        const __m256i e1 = _mm256_and_si256(centre, low_byte);
+        const __m256i o1 = _mm256_srli_epi16(centre, 8);
+        const __m256i e2 = _mm256_and_si256(after, low_byte);
+        const __m256i positive = _mm256_add_epi16(
+            _mm256_add_epi16(_mm256_mullo_epi16(_mm256_add_epi16(o0, o1), tap_side),
+                             _mm256_mullo_epi16(e1, tap_centre)),
+            rounding);
+        const __m256i negative = _mm256_mullo_epi16(_mm256_add_epi16(e0, e2), tap_outer);
+        const __m256i v = _mm256_srli_epi16(_mm256_subs_epu16(positive, negative), 7);
+        // packus per half gives [lo8 lo8 | hi8 hi8]; quadwords 0 and 2 are the sixteen bytes.
+        const __m256i packed = _mm256_permute4x64_epi64(_mm256_packus_epi16(v, v), 0x08);
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(out + j), _mm256_castsi256_si128(packed));
+    }
+    return j;
+}
+#endif
+
 }  // namespace
+
+void set_half_scale_path(HalfScalePath path) {
+#if defined(DM642_HALF_SCALE_AVX2)
+    portable_forced().store(path == HalfScalePath::kPortable, std::memory_order_relaxed);
+#else
+    (void)path;
+#endif
+}
 
 void half_scale_line(const uint8_t* in, size_t n_in, uint8_t* out) {
     const long n_out = static_cast<long>(n_in / 2);
@@ -43,6 +101,10 @@ void half_scale_line(const uint8_t* in, size_t n_in, uint8_t* out) {
     // The first output whose last tap 2j + 2 passes the end of the line.
     const long past_interior = last >= 2 ? (last - 2) / 2 + 1 : 0;
     const long interior_end = std::max(j, std::min(n_out, past_interior));
+#if defined(DM642_HALF_SCALE_AVX2)
+    if (use_avx2())
+        j = interior_avx2(in, j, interior_end, last, out);
+#endif
 #if defined(__SSE2__)
     // Eight outputs at a time, exact: a 16-byte load at input 2k-2 holds, per 16-bit lane i,
     // the even sample Y[2(k+i)-2] in its low byte and the odd one Y[2(k+i)-1] in its high

@@ -18,4 +18,10 @@ constexpr int kHalfScaleTaps[5] = {-3, 32, 70, 32, -3};
 // Writes n_in / 2 outputs; n_in may be any size >= 0.
 void half_scale_line(const uint8_t* in, size_t n_in, uint8_t* out);
 
+// The interior runs 16 outputs per AVX2 step where the CPU has AVX2 (chosen at run time; the
+// build targets SSE2), else 8 per SSE2 step; the outputs are the same. kPortable forces the
+// SSE2 path, for tests comparing the two.
+enum class HalfScalePath { kAuto, kPortable };
+void set_half_scale_path(HalfScalePath path);
+
 }  // namespace dm642

@@ -36,11 +36,16 @@ TEST(HalfScale, TapsSumTo128) {
     EXPECT_EQ(sum, 128);
 }
 
-TEST(HalfScale, MatchesDirectFilterOnRandomAndExtremeLines) {
+namespace {
+
+void expect_direct_filter_on_random_and_extreme_lines() {
     std::mt19937 rng(42);
-    // Lengths around the eight-output vector blocks too, so every tail path runs.
-    for (size_t n : {size_t{720}, size_t{360}, size_t{2}, size_t{5}, size_t{0}, size_t{17},
-                     size_t{18}, size_t{19}, size_t{20}, size_t{33}, size_t{34}, size_t{51}}) {
+    // Lengths around the eight- (SSE2) and sixteen-output (AVX2) vector blocks too, so every
+    // tail path runs.
+    for (size_t n :
+         {size_t{720}, size_t{360}, size_t{2}, size_t{5}, size_t{0}, size_t{17}, size_t{18},
+          size_t{19}, size_t{20}, size_t{33}, size_t{34}, size_t{35}, size_t{36}, size_t{51},
+          size_t{66}, size_t{67}, size_t{68}, size_t{99}, size_t{100}}) {
         for (int trial = 0; trial < 20; ++trial) {
             std::vector<uint8_t> in(n);
             for (auto& v : in) {
@@ -52,6 +57,19 @@ TEST(HalfScale, MatchesDirectFilterOnRandomAndExtremeLines) {
             EXPECT_EQ(out, direct(in)) << "n=" << n << " trial " << trial;
         }
     }
+}
+
+}  // namespace
+
+// The path the CPU picks (AVX2 where present) and the portable SSE2 one forced.
+TEST(HalfScale, MatchesDirectFilterOnRandomAndExtremeLines) {
+    expect_direct_filter_on_random_and_extreme_lines();
+}
+
+TEST(HalfScale, PortablePathMatchesDirectFilterToo) {
+    dm642::set_half_scale_path(dm642::HalfScalePath::kPortable);
+    expect_direct_filter_on_random_and_extreme_lines();
+    dm642::set_half_scale_path(dm642::HalfScalePath::kAuto);
 }
 
 TEST(HalfScale, ConstantLineIsPreservedAndEdgesOvershootClamped) {
