@@ -223,10 +223,26 @@ cv::Mat RangingFirmware::read_field(TaskContext& ctx, unsigned camera, unsigned 
     return m;
 }
 
+const std::optional<RangingKernelCost>& RangingFirmware::kernel_cost(const PipelineWorkload& work,
+                                                                     const char* kernel) {
+    CostKey key{kernel,
+                {work.width, work.height, work.gauss_taps, work.window, work.disparities,
+                 work.feature_pixels, work.right_feature_pixels, work.left_searches,
+                 work.right_searches, work.left_matches, work.right_matches,
+                 work.confidence_regions, work.valid_after_confidence, work.valid_after_lr}};
+    static_assert(sizeof(PipelineWorkload) == 5 * sizeof(int) + 4 + 9 * sizeof(int64_t),
+                  "a PipelineWorkload field is missing from the cost cache's key");
+    const auto found = cost_cache_.find(key);
+    if (found != cost_cache_.end())
+        return found->second;
+    return cost_cache_
+        .emplace(std::move(key), predict_ranging_kernel(work, fw_.pipeline, fw_.cost, kernel))
+        .first->second;
+}
+
 void RangingFirmware::charge(TaskContext& ctx, const PipelineWorkload& work, const char* kernel,
                              FrameResult& result) {
-    const std::optional<RangingKernelCost> k =
-        predict_ranging_kernel(work, fw_.pipeline, fw_.cost, kernel);
+    const std::optional<RangingKernelCost>& k = kernel_cost(work, kernel);
     if (!k)
         throw std::logic_error(std::string("ranging firmware: no cost for kernel ") + kernel);
     const MemCost& mem = k->cost.mem;

@@ -18,6 +18,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -208,6 +209,14 @@ private:
     uint64_t read_errors_ = 0;
     uint64_t fill_cursor_ = 0;          // next line of the pair the line fills read
     std::vector<uint8_t> fill_buffer_;  // where the line fills' (unused) bytes land
+    // predict_ranging_kernel is a pure function of the kernel and the workload (the pipeline
+    // and cost parameters are fixed for the run), and a scene that repeats gives the same
+    // workloads frame after frame: its predictions are kept (11% of the field level's
+    // platform instructions on traces/default).
+    using CostKey = std::pair<std::string, std::array<int64_t, 14>>;
+    std::map<CostKey, std::optional<RangingKernelCost>> cost_cache_;
+    const std::optional<RangingKernelCost>& kernel_cost(const PipelineWorkload& work,
+                                                        const char* kernel);
     sc_core::sc_time run_ahead_until_ = sc_core::sc_max_time();
     uint64_t fill_errors_ = 0;
 };
