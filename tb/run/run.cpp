@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <sys/resource.h>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <systemc>
 
@@ -78,6 +79,10 @@ void refuse_timing_faults_at_field_level(const Scenario& scenario) {
 int run_scenario(const RunOptions& options) {
     // The kernel's banner would go to stdout on first use; the run's output is its files.
     setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 1);
+    // One simulation is one core (a sweep runs --jobs of them side by side), and OpenCV's
+    // worker threads made the run's own work depend on the host's scheduling: the callgrind
+    // speed guard, which counts the simulating thread, moved by 0.6% between runs.
+    cv::setNumThreads(1);
     const Scenario scenario = load_scenario(options.scenario_path);
     const Config config = make_run_config(scenario, options.set_assignments);
 
