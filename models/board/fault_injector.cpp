@@ -129,6 +129,13 @@ public:
                 ++owner_.injections_[i].events_held;
         }
     }
+    void on_events(unsigned id, uint64_t count) override {
+        if (depth == 0) {
+            owner_.edma_.on_events(id, count);
+            return;
+        }
+        EventReceiver::on_events(id, count);
+    }
     void release() {
         std::vector<unsigned> ids;
         ids.swap(held);

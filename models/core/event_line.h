@@ -15,6 +15,12 @@ public:
     // Called at the simulated time of the edge (sc_time_stamp(); senders that run ahead in
     // temporal decoupling must sync before pulsing).
     virtual void on_event(unsigned event_id) = 0;
+    // `count` edges at once (the field-level video port raises a field's events together);
+    // receivers that can take them as a batch override it.
+    virtual void on_events(unsigned event_id, uint64_t count) {
+        for (uint64_t i = 0; i < count; ++i)
+            on_event(event_id);
+    }
 };
 
 // The sender's side: bound once by the board, pulsed by the model. An unbound line counts
@@ -31,6 +37,11 @@ public:
         ++pulses_;
         if (receiver_ != nullptr)
             receiver_->on_event(event_id_);
+    }
+    void pulse(uint64_t count) {
+        pulses_ += count;
+        if (receiver_ != nullptr && count > 0)
+            receiver_->on_events(event_id_, count);
     }
     uint64_t pulses() const { return pulses_; }
 

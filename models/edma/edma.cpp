@@ -308,6 +308,18 @@ void Edma::on_event(unsigned event_id) {
     mirror();
 }
 
+void Edma::on_events(unsigned event_id, uint64_t count) {
+    if (!config_.merge_requests || event_id >= kEdmaChannels || count <= 1) {
+        EventReceiver::on_events(event_id, count);
+        return;
+    }
+    // The first latches ER as on_event does; the rest are the backlog of an ER bit already
+    // set (latch_event at field level), submitted with it.
+    channel_stats_[event_id].events += count - 1;
+    backlog_[event_id] += static_cast<uint32_t>(count - 1);
+    on_event(event_id);
+}
+
 void Edma::latch_event(unsigned channel, bool forced, bool chained) {
     EdmaChannelStats& s = channel_stats_[channel];
     ++s.events;
@@ -332,7 +344,7 @@ void Edma::latch_event(unsigned channel, bool forced, bool chained) {
 
 unsigned Edma::queue_of(uint32_t opt_word) const {
     // PRI 4..7 are reserved on C64x; they are served as low priority.
-    return std::min<unsigned>(decode_opt(opt_word).priority, kEdmaQueues - 1);
+    return std::min<unsigned>(opt_priority(opt_word), kEdmaQueues - 1);
 }
 
 unsigned Edma::queue_capacity(unsigned queue) const {
@@ -358,8 +370,8 @@ void Edma::try_submit(unsigned channel) {
     submit_channel(channel);
     // Events kept while ER was set (run.fidelity=field) follow at once: they join the TR
     // just queued, so the whole backlog needs no further queue slot.
-    for (; backlog_[channel] > 0; --backlog_[channel])
-        submit_channel(channel);
+    while (backlog_[channel] > 0)
+        backlog_[channel] -= submit_channel(channel, backlog_[channel]);
 }
 
 void Edma::retry_pending() {
@@ -421,16 +433,17 @@ uint32_t advance(uint32_t addr, int64_t delta) {
 
 }  // namespace
 
-void Edma::submit_channel(unsigned channel) {
+uint32_t Edma::submit_channel(unsigned channel, uint32_t arrays) {
     EdmaParam p = param(channel);
     const EdmaOptions opt = p.options();
     const uint32_t es = edma_element_bytes(opt.esize);
     EdmaChannelStats& s = channel_stats_[channel];
     if (p.elecnt() == 0 || es == 0) {
         ++s.null_events;  // the null entry (or a reserved ESIZE): nothing to move
-        return;
+        return 1;
     }
     const bool two_d = opt.src_2d || opt.dst_2d;
+    uint32_t taken = 1;
     Request r;
     r.channel = channel;
     r.queue = queue_of(p.opt);
@@ -456,6 +469,16 @@ void Edma::submit_channel(unsigned channel) {
     const Steps ds = side_steps(opt.dst_2d, opt.dum, es, p.eleidx(), p.frmidx(), p.elecnt());
     r.src = {p.src, ss.elem, ss.line};
     r.dst = {p.dst, ds.elem, ds.line};
+    // Several array-synchronised events of one 2D entry at once (the field level's backlog):
+    // the arrays before the final one form a single run when both sides continue from one
+    // array to the next (a fixed FIFO source, packed destination lines), which is the TR the
+    // joined ones would make.
+    const int64_t array_bytes = static_cast<int64_t>(p.elecnt()) * es;
+    if (arrays > 1 && two_d && !opt.frame_sync && !r.final && ss.elem == 0 && ss.line == 0 &&
+        ds.elem == es && ds.line == array_bytes) {
+        taken = std::min<uint32_t>(arrays, p.frmcnt());  // every one of them non-final
+        r.elements = p.elecnt() * taken;
+    }
 
     // The controller updates the entry for the next event as the TR leaves (hardware does so
     // at submission, so the TR carries a snapshot of the parameters).
@@ -482,12 +505,13 @@ void Edma::submit_channel(unsigned channel) {
             p.dst = advance(p.dst, ds.frame_end);
         }
     } else {
-        p.set_counts(p.frmcnt() - 1, p.elecnt());
-        p.src = advance(p.src, ss.line);
-        p.dst = advance(p.dst, ds.line);
+        p.set_counts(p.frmcnt() - taken, p.elecnt());
+        p.src = advance(p.src, ss.line * taken);
+        p.dst = advance(p.dst, ds.line * taken);
     }
     set_param(channel, p);
     push_request(std::move(r));
+    return taken;
 }
 
 void Edma::submit_qdma() {

@@ -165,6 +165,9 @@ public:
     // Synchronisation event `event_id` (= channel number 0..63). Ids >= 64 are counted in
     // unknown_events() and ignored.
     void on_event(unsigned event_id) override;
+    // At run.fidelity=field a batch is one latch and a backlog, submitted as one TR where the
+    // entry allows (submit_channel); otherwise the events one by one.
+    void on_events(unsigned event_id, uint64_t count) override;
 
     // Direct PaRAM access for the board, firmware helpers and tests (no timing). Throws
     // std::out_of_range when entry >= kEdmaEntries.
@@ -253,7 +256,9 @@ private:
     void latch_event(unsigned channel, bool forced, bool chained);
     void try_submit(unsigned channel);
     void retry_pending();
-    void submit_channel(unsigned channel);
+    // Turns `arrays` sync events of the channel (more than one only from the field level's
+    // backlog) into a TR and updates its entry; returns how many it consumed (>= 1).
+    uint32_t submit_channel(unsigned channel, uint32_t arrays = 1);
     void submit_qdma();
     void push_request(Request r);
     // run.fidelity=field: joins r to `back` when it continues it (EdmaConfig::merge_requests).

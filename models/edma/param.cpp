@@ -74,7 +74,7 @@ uint32_t encode_opt(const EdmaOptions& o) {
 
 EdmaOptions decode_opt(uint32_t w) {
     EdmaOptions o;
-    o.priority = get_field(w, 29, 3);
+    o.priority = opt_priority(w);
     o.esize = static_cast<EdmaElementSize>(get_field(w, 27, 2));
     o.src_2d = get_field(w, 26, 1) != 0;
     o.sum = static_cast<EdmaAddressMode>(get_field(w, 24, 2));

@@ -8,6 +8,8 @@
 #include <optional>
 #include <string>
 
+#include "models/core/register.h"
+
 namespace dm642 {
 
 constexpr uint32_t kEdmaChannels = 64;
@@ -58,6 +60,10 @@ struct EdmaOptions {
 
 uint32_t encode_opt(const EdmaOptions& opt);
 EdmaOptions decode_opt(uint32_t word);
+// OPT.PRI alone (bits 31:29), for the queue choice made on every event.
+constexpr unsigned opt_priority(uint32_t word) {
+    return get_field(word, 29, 3);
+}
 
 // One PaRAM entry in its register form. CNT = FRMCNT(31:16) | ELECNT(15:0),
 // IDX = FRMIDX(31:16) | ELEIDX(15:0) (both signed 16-bit), RLD = ELERLD(31:16) | LINK(15:0).

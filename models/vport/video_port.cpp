@@ -335,10 +335,12 @@ void VideoPort::raise_field_events() {
         if (f.threshold == 0)
             continue;
         const uint64_t due = f.accepted / f.threshold;
-        for (; f.events_issued < due; ++f.events_issued) {
-            ++stats_.events[i];
-            edma_event[i].pulse();
-        }
+        if (due <= f.events_issued)
+            continue;
+        const uint64_t count = due - f.events_issued;
+        f.events_issued = due;
+        stats_.events[i] += count;
+        edma_event[i].pulse(count);
     }
 }
 

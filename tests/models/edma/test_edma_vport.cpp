@@ -172,12 +172,9 @@ void capture_three_frames(const std::string& fidelity) {
     }
     if (field_level) {
         // One TR per field and FIFO, completing after the field's last line: its events were
-        // all raised then. (A TR that found its queue full would leave the rest for a second.)
-        for (unsigned i = 0; i < 3; ++i) {
-            const EdmaChannelStats& s = edma.channel_stats(16 + i);
-            EXPECT_GE(s.requests, kFrames) << i;
-            EXPECT_LE(s.requests, 2 * kFrames) << i;
-        }
+        // all raised then, as one batch (Edma::on_events).
+        for (unsigned i = 0; i < 3; ++i)
+            EXPECT_EQ(edma.channel_stats(16 + i).requests, kFrames) << i;
         const std::vector<sc_core::sc_time>& done = vp0.stats().field_complete_times;
         ASSERT_EQ(done.size(), kFrames);
         for (uint64_t k = 0; k < kFrames; ++k) {
