@@ -24,6 +24,15 @@ CheckResult check_budget(const RunObservations& obs) {
                 f.index, f.ranging_ms, obs.budget_ms, ms(f.start_time), ms(f.end_time)));
         }
     }
+    if (obs.frames.empty()) {
+        // A run that ranged nothing has shown no frame within the budget: every pair dropped,
+        // or the firmware never finished one. Passing vacuously would exit 0 on a dead system.
+        c.pass = false;
+        c.detail = fmt::format("no frame was ranged, so none is within the {:.3f} ms budget",
+                               obs.budget_ms);
+        c.failures.push_back("budget: the firmware ranged no frame in the run");
+        return c;
+    }
     c.pass = over == 0;
     c.detail = fmt::format("{} of {} frames over the {:.3f} ms budget", over, obs.frames.size(),
                            obs.budget_ms);

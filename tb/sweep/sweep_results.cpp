@@ -105,8 +105,9 @@ double summary_number(const PointRecord& r, const char* key) {
     return number_at(r.summary, key).value_or(0);
 }
 
-// A run that ranged no frame (everything dropped or overrun) passes the budget check
-// vacuously; for "where the budget breaks" it has not met it.
+// A run that ranged no frame (everything dropped or overrun) has not met the budget. The run's
+// own budget check fails it too; the frame count also covers results.jsonl lines written by
+// binaries older than that rule, which passed such a run vacuously.
 bool meets_budget(const PointRecord& r) {
     return r.summary.value("budget_pass", false) && summary_number(r, "frames") > 0;
 }

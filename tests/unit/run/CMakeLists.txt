@@ -1,2 +1,4 @@
-# dm642tb run's host-side speed figures (report.json host.speed), without a simulation.
+# dm642tb run without a simulation: host-side speed figures (report.json host.speed) and the
+# checks as pure functions of what a run observed.
 dm642_add_gtest(run_test_host_speed SOURCES test_host_speed.cpp LIBS dm642_tb)
+dm642_add_gtest(run_test_checks SOURCES test_checks.cpp LIBS dm642_tb)
