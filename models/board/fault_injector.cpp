@@ -71,8 +71,11 @@ const char* video_incident_name(VideoIncident::Kind kind) {
 // the monitor compare the port's counters before and after.
 class FaultInjector::Wire : public Bt656Sink {
 public:
-    Wire(FaultInjector& owner, unsigned camera) : owner_(owner), camera_(camera) {}
+    Wire(FaultInjector& owner, unsigned camera, const Tvp5150Camera& source)
+        : owner_(owner), camera_(camera), source_(source) {}
     void on_line(const uint8_t* bytes, size_t n, const sc_core::sc_time& start) override {
+        const uint64_t frame = source_.current_frame();
+        const int line = source_.current_line();
         if (owner_.silent(camera_, start)) {
             for (size_t i = 0; i < owner_.faults_.size(); ++i) {
                 const BoardFault& f = owner_.faults_[i];
@@ -100,12 +103,11 @@ public:
         port.on_line(bytes, n, start);
         owner_.after_line(camera_, frame, line, start, before, field_lines, n);
     }
-    uint64_t frame = 0;
-    int line = 0;
 
 private:
     FaultInjector& owner_;
     unsigned camera_;
+    const Tvp5150Camera& source_;
 };
 
 // The VP -> EDMA event lines of one port: held while the port is stalled.
@@ -172,14 +174,21 @@ FaultInjector::FaultInjector(sc_core::sc_module_name name, std::vector<BoardFaul
         // A frame may start late by up to the camera's jitter; only a longer pause is silence.
         silence_threshold_[c] =
             byte_clock.time_of_cycle(2 * bt656::kLineBytes + cameras_[c]->timing().jitter_cycles);
-        wires_[c] = std::make_unique<Wire>(*this, c);
+        wires_[c] = std::make_unique<Wire>(*this, c, *cameras_[c]);
         cameras_[c]->bind(*wires_[c]);
-        cameras_[c]->set_line_filter(
-            [this, c](uint64_t frame, int line, std::vector<uint8_t>& bytes) {
-                wires_[c]->frame = frame;
-                wires_[c]->line = line;
-                filter_line(c, frame, line, bytes);
+        // Only a fault that changes bytes needs the camera to copy each line for the filter;
+        // without one the port reads the camera's stored encoding in place.
+        const bool changes_bytes =
+            std::any_of(faults_.begin(), faults_.end(), [c](const BoardFault& f) {
+                return f.camera == c && (f.kind == BoardFault::Kind::kBt656SyncError ||
+                                         f.kind == BoardFault::Kind::kBt656BitErrors);
             });
+        if (changes_bytes) {
+            cameras_[c]->set_line_filter(
+                [this, c](uint64_t frame, int line, std::vector<uint8_t>& bytes) {
+                    filter_line(c, frame, line, bytes);
+                });
+        }
     }
     for (unsigned p = 0; p < kPorts; ++p)
         gates_[p] = std::make_unique<Gate>(*this, p);

@@ -69,6 +69,11 @@ public:
     void set_frame_cache_capacity(size_t n) { cache_ = EncodedFrameCache(n); }
     const EncodedFrameCache& frame_cache() const { return cache_; }
 
+    // The frame slot and line (1..625) being sent: valid inside the sink's on_line and the
+    // line filter, which see the line these name.
+    uint64_t current_frame() const { return frame_; }
+    int current_line() const { return line_; }
+
     const CameraTiming& timing() const { return timing_; }
     const ClockDomain& byte_clock() const { return clock_; }
     // Start cycle (first EAV of line 1) of frame slot k, jitter included.
