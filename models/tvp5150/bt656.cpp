@@ -148,11 +148,17 @@ std::vector<uint8_t> encode_frame(const Frame422& frame) {
 
 std::vector<TimingCode> find_timing_codes(const uint8_t* data, size_t n) {
     std::vector<TimingCode> codes;
+    codes.reserve(2);
+    find_timing_codes(data, n, codes);
+    return codes;
+}
+
+void find_timing_codes(const uint8_t* data, size_t n, std::vector<TimingCode>& codes) {
+    codes.clear();
     if (data == nullptr || n < 4)
-        return codes;
+        return;
     // A well-formed line holds 0xFF only in its two preambles (samples are limited to 1..254),
     // so memchr skips the rest of the line word-wise instead of testing every byte.
-    codes.reserve(2);
     const size_t last = n - 4;  // the last position a whole preamble can start at
     size_t i = 0;
     while (i <= last) {
@@ -171,7 +177,6 @@ std::vector<TimingCode> find_timing_codes(const uint8_t* data, size_t n) {
             ++i;
         }
     }
-    return codes;
 }
 
 DecodedFrame decode_frame(const uint8_t* data, size_t n) {

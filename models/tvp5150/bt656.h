@@ -90,6 +90,9 @@ struct TimingCode {
 // Every FF 00 00 XY preamble inside [data, data + n); a preamble cut off by the end of the
 // span is not reported.
 std::vector<TimingCode> find_timing_codes(const uint8_t* data, size_t n);
+// The same into `codes` (cleared first): a caller that searches every line keeps one vector
+// and so allocates nothing per line.
+void find_timing_codes(const uint8_t* data, size_t n, std::vector<TimingCode>& codes);
 
 struct DecodeReport {
     size_t lines = 0;                // lines (whole or partial) present in the stream

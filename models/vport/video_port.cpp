@@ -448,7 +448,8 @@ void VideoPort::on_line(const uint8_t* bytes, size_t n, const sc_core::sc_time& 
     const uint64_t c0 = pixel_clock_.next_cycle_at_or_after(start);
     advance(pixel_clock_.cycle_at(sc_core::sc_time_stamp()));
     ++stats_.lines_seen;
-    const std::vector<bt656::TimingCode> codes = bt656::find_timing_codes(bytes, n);
+    std::vector<bt656::TimingCode>& codes = line_codes_;
+    bt656::find_timing_codes(bytes, n, codes);
     const bt656::TimingCode* sav = nullptr;
     size_t sav_index = 0;
     bool sync_error = false;

@@ -26,6 +26,7 @@
 #include "models/core/event_line.h"
 #include "models/core/peripheral.h"
 #include "models/core/register.h"
+#include "models/tvp5150/bt656.h"
 #include "models/tvp5150/bt656_sink.h"
 #include "models/vport/byte_queue.h"
 
@@ -253,6 +254,7 @@ private:
     bool frame_has_field1_ = false;
     uint32_t field_lines_ = 0;
     uint32_t field_events_start_ = 0;
+    std::vector<bt656::TimingCode> line_codes_;  // the current line's, reused line to line
     Stats stats_;
     std::vector<FillObserver> fill_observers_;
 };
