@@ -72,6 +72,8 @@ Board::Board(sc_core::sc_module_name name, const Config& config, const Options& 
         camera_[i] = std::make_unique<Tvp5150Camera>(
             i == 0 ? "camera_left" : "camera_right", timing,
             [this, i](uint64_t k) { return frame_source_[i] ? frame_source_[i](k) : cv::Mat(); });
+        // At field level the port takes nothing from when a line inside a field arrives.
+        camera_[i]->set_line_batching(config.get_string("run.fidelity") == "field");
     }
     cpu_ = std::make_unique<C64xCore>("cpu", cpu_clock_);
     if (options.with_os)

@@ -43,8 +43,10 @@ Tvp5150Camera::Tvp5150Camera(sc_core::sc_module_name name, CameraTiming timing,
 // The first frame is fetched here, not in the constructor, so set_raw_source() can follow
 // construction.
 void Tvp5150Camera::start_of_simulation() {
-    if (load_frame())
-        line_event_.notify(clock_.time_of_cycle(frame_start_));
+    if (load_frame()) {
+        batch_last_ = batch_end(line_);
+        line_event_.notify(line_start(batch_last_));
+    }
 }
 
 uint64_t Tvp5150Camera::jitter_of(uint64_t k) const {
@@ -95,7 +97,44 @@ bool Tvp5150Camera::load_frame() {
     return true;
 }
 
+// Line L may reach the sink late, inside a batch, when it neither starts nor ends a field
+// of the stored encoding: it and line L - 1 are both active lines of the same field.
+bool Tvp5150Camera::deferrable(int line) const {
+    if (line <= 1 || line > bt656::kLinesPerFrame)
+        return false;
+    const bt656::LineFlags here = bt656::line_flags(line);
+    const bt656::LineFlags before = bt656::line_flags(line - 1);
+    return !here.v && !before.v && here.f == before.f;
+}
+
+int Tvp5150Camera::batch_end(int line) const {
+    if (!batch_lines_ || !frame_valid_ || raw_ || filter_ || !deferrable(line))
+        return line;
+    while (deferrable(line + 1))
+        ++line;
+    return line;
+}
+
+sc_core::sc_time Tvp5150Camera::line_start(int line) const {
+    return clock_.time_of_cycle(frame_start_ + static_cast<uint64_t>(line - 1) * bt656::kLineBytes);
+}
+
 void Tvp5150Camera::emit_line() {
+    // One activation sends lines line_ .. batch_last_ (one line unless batching), each with
+    // its own start time; this runs at the start time of the last of them.
+    for (;;) {
+        const bool last_of_batch = line_ >= batch_last_;
+        send_line();
+        if (!next_line())
+            return;
+        if (last_of_batch)
+            break;
+    }
+    batch_last_ = batch_end(line_);
+    line_event_.notify(line_start(batch_last_) - sc_core::sc_time_stamp());
+}
+
+void Tvp5150Camera::send_line() {
     const size_t raw_begin = static_cast<size_t>(line_ - 1) * bt656::kLineBytes;
     if (frame_valid_ && raw_ && raw_begin >= raw_frame_.size()) {
         line_ = bt656::kLinesPerFrame;  // the capture ended early: rest of the slot silent
@@ -124,19 +163,23 @@ void Tvp5150Camera::emit_line() {
         }
         ++stats_.lines_emitted;
         if (sink_ != nullptr)
-            sink_->on_line(line, n, sc_core::sc_time_stamp());
+            sink_->on_line(line, n, line_start(line_));
     } else {
         line_ = bt656::kLinesPerFrame;  // a dropped slot stays silent: skip to the next frame
     }
+}
+
+// Moves to the next line, and past line 625 to the next frame slot; false once the stream
+// has ended.
+bool Tvp5150Camera::next_line() {
     if (++line_ > bt656::kLinesPerFrame) {
         const uint64_t previous_start = frame_start_;
         ++frame_;
         frame_start_ = previous_start;
         if (!load_frame())
-            return;
+            return false;
     }
-    const uint64_t cycle = frame_start_ + static_cast<uint64_t>(line_ - 1) * bt656::kLineBytes;
-    line_event_.notify(clock_.time_of_cycle(cycle) - sc_core::sc_time_stamp());
+    return true;
 }
 
 }  // namespace dm642

@@ -64,6 +64,13 @@ public:
 
     void bind(Bt656Sink& sink) { sink_ = &sink; }
     void set_line_filter(LineFilter filter) { filter_ = std::move(filter); }
+    // Sends the lines of a field after its first as one batch at the start time of its last
+    // active line, each line still with its own start time: for a sink that takes no timing
+    // from when a line arrives (the video port at run.fidelity=field), one activation per
+    // field instead of one per line. Only the stored encoding is batched (no raw source, no
+    // line filter); the lines that start and end a field, and blanking, go out on time.
+    // Call before sc_start.
+    void set_line_batching(bool on) { batch_lines_ = on; }
     // Distinct source images whose encoding is kept (EncodedFrameCache); 0 re-encodes every
     // frame. Call before sc_start.
     void set_frame_cache_capacity(size_t n) { cache_ = EncodedFrameCache(n); }
@@ -92,7 +99,12 @@ public:
 private:
     void start_of_simulation() override;
     void emit_line();
+    void send_line();
+    bool next_line();
     bool load_frame();
+    bool deferrable(int line) const;
+    int batch_end(int line) const;
+    sc_core::sc_time line_start(int line) const;
     uint64_t jitter_of(uint64_t k) const;
 
     CameraTiming timing_;
@@ -107,6 +119,8 @@ private:
     uint64_t frame_start_ = 0;
     PalFit fit_;
     int line_ = 1;
+    int batch_last_ = 1;  // the last line the next activation sends
+    bool batch_lines_ = false;
     bool frame_valid_ = false;
     EncodedFrameCache cache_;
     const EncodedFrame* encoded_ = nullptr;  // frame_'s lines, valid until the next load
