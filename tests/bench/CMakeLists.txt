@@ -40,6 +40,14 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT DM642_SANITIZE)
                      $<TARGET_FILE:guard_pipeline> 1 -- $<TARGET_FILE:dm642tb> run
                      ${PROJECT_SOURCE_DIR}/traces/default/scenario.yaml --set run.trace=false
                      --set run.frames=4 --out @WORK@)
+    # The same at run.fidelity=field, the level sweeps use for speed: its platform share is
+    # smaller, so a regression in the capture path shows more plainly here.
+    add_test(NAME speed.callgrind_platform_field
+             COMMAND ${guard} ${reference} platform-field sc_core::sc_start*
+                     $<TARGET_FILE:guard_pipeline> 1 -- $<TARGET_FILE:dm642tb> run
+                     ${PROJECT_SOURCE_DIR}/traces/default/scenario.yaml --set run.trace=false
+                     --set run.frames=4 --set run.fidelity=field --out @WORK@)
     set_tests_properties(speed.callgrind_pipeline speed.callgrind_pipeline_portable
-                         speed.callgrind_platform PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+                         speed.callgrind_platform speed.callgrind_platform_field
+                         PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
