@@ -6,6 +6,7 @@
 #include "models/core/params.h"
 #include "models/tvp5150/bt656.h"
 #include "models/vport/half_scale.h"
+#include "models/vport/sample_split.h"
 
 namespace dm642 {
 
@@ -394,19 +395,15 @@ void VideoPort::capture_line(const uint8_t* active, size_t n_active, uint64_t a0
     if (n < bt656::kActiveBytes)
         ++stats_.short_lines;
     uint8_t y[720], cb[360], cr[360];
-    std::memset(y, bt656::kBlankY, sizeof y);
-    std::memset(cb, bt656::kBlankC, sizeof cb);
-    std::memset(cr, bt656::kBlankC, sizeof cr);
-    // Whole Cb Y Cr Y groups first (branch-free: this runs for every captured line), then the
-    // bytes of a partial group at the end of a short line.
-    const size_t groups = n / 4;
-    for (size_t pair = 0; pair < groups; ++pair) {
-        const uint8_t* g = active + 4 * pair;
-        cb[pair] = g[0];
-        y[2 * pair] = g[1];
-        cr[pair] = g[2];
-        y[2 * pair + 1] = g[3];
+    if (n < bt656::kActiveBytes) {  // what a short line lacks is blanking
+        std::memset(y, bt656::kBlankY, sizeof y);
+        std::memset(cb, bt656::kBlankC, sizeof cb);
+        std::memset(cr, bt656::kBlankC, sizeof cr);
     }
+    // Whole Cb Y Cr Y groups first, then the bytes of a partial group at the end of a short
+    // line.
+    const size_t groups = n / 4;
+    split_cbycry(active, groups, y, cb, cr);
     for (size_t i = 4 * groups; i < n; ++i) {
         const size_t pair = i / 4;
         switch (i % 4) {

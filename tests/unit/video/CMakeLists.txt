@@ -1,10 +1,10 @@
-# Video path unit tests (no sc_start): BT.656 codec, 1/2 scaler, PAL fit, video port FIFO
-# timing driven by direct calls.
+# Video path unit tests (no sc_start): BT.656 codec, 1/2 scaler, Cb Y Cr Y split, PAL fit,
+# video port FIFO timing driven by direct calls.
 dm642_add_gtest(test_video_bt656 SOURCES test_bt656.cpp LIBS dm642_bt656)
 dm642_add_gtest(test_video_scale_fit SOURCES test_half_scale.cpp test_pal_fit.cpp
                 LIBS dm642_model_vport dm642_opencv)
 dm642_add_gtest(test_video_port_unit SOURCES test_video_port_unit.cpp test_byte_queue.cpp
-                LIBS dm642_model_vport)
+                test_sample_split.cpp LIBS dm642_model_vport)
 
 # libFuzzer harness for the decoder (clang only); the codec source is compiled in so the
 # fuzzer's coverage instrumentation reaches it.
