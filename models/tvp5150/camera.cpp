@@ -146,8 +146,9 @@ void Tvp5150Camera::send_line() {
             n = std::min(bt656::kLineBytes, raw_frame_.size() - raw_begin);
         } else {
             line = encoded_->line(line_);
-            // The next line is read one line period later; start fetching the stored
-            // encoding now so the port's sync search does not wait on memory.
+            // The next line is read next (a line period later, or at once inside a batch);
+            // start fetching the stored encoding now so the port's sync search does not wait
+            // on memory.
             if (line_ < bt656::kLinesPerFrame) {
                 for (size_t b = 0; b < bt656::kLineBytes; b += 64)
                     __builtin_prefetch(line + bt656::kLineBytes + b);

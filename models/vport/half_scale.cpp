@@ -1,7 +1,8 @@
 #include "models/vport/half_scale.h"
 
 #include <algorithm>
-#include <atomic>
+
+#include "models/core/avx2_dispatch.h"
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -34,14 +35,9 @@ uint8_t clamped_output(const uint8_t* in, long last, long j) {
 }
 
 #if defined(DM642_HALF_SCALE_AVX2)
-std::atomic<bool>& portable_forced() {
-    static std::atomic<bool> forced{false};
-    return forced;
-}
-
-bool use_avx2() {
-    static const bool has = __builtin_cpu_supports("avx2");
-    return has && !portable_forced().load(std::memory_order_relaxed);
+Avx2Dispatch& dispatch() {
+    static Avx2Dispatch d;
+    return d;
 }
 
 // The SSE2 step below on 256-bit registers: sixteen outputs, lanes 0..7 in the low half and
@@ -82,7 +78,7 @@ __attribute__((target("avx2"))) long interior_avx2(const uint8_t* in, long j, lo
 
 void set_half_scale_path(HalfScalePath path) {
 #if defined(DM642_HALF_SCALE_AVX2)
-    portable_forced().store(path == HalfScalePath::kPortable, std::memory_order_relaxed);
+    dispatch().force_portable(path == HalfScalePath::kPortable);
 #else
     (void)path;
 #endif
@@ -102,7 +98,7 @@ void half_scale_line(const uint8_t* in, size_t n_in, uint8_t* out) {
     const long past_interior = last >= 2 ? (last - 2) / 2 + 1 : 0;
     const long interior_end = std::max(j, std::min(n_out, past_interior));
 #if defined(DM642_HALF_SCALE_AVX2)
-    if (use_avx2())
+    if (dispatch().use_avx2())
         j = interior_avx2(in, j, interior_end, last, out);
 #endif
 #if defined(__SSE2__)

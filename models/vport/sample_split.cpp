@@ -1,6 +1,6 @@
 #include "models/vport/sample_split.h"
 
-#include <atomic>
+#include "models/core/avx2_dispatch.h"
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
@@ -23,14 +23,9 @@ void split_portable(const uint8_t* active, size_t from, size_t groups, uint8_t* 
 }
 
 #if defined(DM642_SPLIT_AVX2)
-std::atomic<bool>& portable_forced() {
-    static std::atomic<bool> forced{false};
-    return forced;
-}
-
-bool use_avx2() {
-    static const bool has = __builtin_cpu_supports("avx2");
-    return has && !portable_forced().load(std::memory_order_relaxed);
+Avx2Dispatch& dispatch() {
+    static Avx2Dispatch d;
+    return d;
 }
 
 // Eight groups (32 bytes) per step. The byte shuffle works inside each 128-bit half, so each
@@ -60,7 +55,7 @@ __attribute__((target("avx2"))) size_t split_avx2(const uint8_t* active, size_t 
 
 void set_split_path(SplitPath path) {
 #if defined(DM642_SPLIT_AVX2)
-    portable_forced().store(path == SplitPath::kPortable, std::memory_order_relaxed);
+    dispatch().force_portable(path == SplitPath::kPortable);
 #else
     (void)path;
 #endif
@@ -69,7 +64,7 @@ void set_split_path(SplitPath path) {
 void split_cbycry(const uint8_t* active, size_t groups, uint8_t* y, uint8_t* cb, uint8_t* cr) {
     size_t done = 0;
 #if defined(DM642_SPLIT_AVX2)
-    if (use_avx2())
+    if (dispatch().use_avx2())
         done = split_avx2(active, groups, y, cb, cr);
 #endif
     split_portable(active, done, groups, y, cb, cr);
