@@ -423,7 +423,18 @@ void RangingFirmware::range_pair(TaskContext& ctx, uint64_t pair, uint64_t dropp
     work.disparities = params.max_disparity - params.min_disparity + 1;
     const GaussianKernel kernel = make_gaussian_kernel(params.gauss_size, params.gauss_sigma);
     work.gauss_taps = static_cast<int>(kernel.taps.size());
-    auto stage = [&](const char* name) { charge(ctx, work, name, res); };
+    // Host CPU of the native code between two charges; the charge itself lets the rest of
+    // the platform run, which is not the kernels' cost.
+    const auto& host_clock = fw_.host_cpu_clock;
+    double kernels_since = host_clock ? host_clock() : 0.0;
+    double pair_kernel_s = 0;
+    auto stage = [&](const char* name) {
+        if (host_clock)
+            pair_kernel_s += host_clock() - kernels_since;
+        charge(ctx, work, name, res);
+        if (host_clock)
+            kernels_since = host_clock();
+    };
 
     cv::Mat left_g, right_g;
     gaussian_blur(left, left_g, kernel);
@@ -494,6 +505,9 @@ void RangingFirmware::range_pair(TaskContext& ctx, uint64_t pair, uint64_t dropp
     }
     stage("triangulation");
 
+    host_kernel_cpu_s_ += pair_kernel_s;
+    if (published_ == 0)
+        host_first_pair_kernel_cpu_s_ = pair_kernel_s;
     const uint32_t h1 = ctx.clk_gethtime();
     res.end_time = ctx.now();
     res.preempted_cycles = hwi_cycles() - hwi0;

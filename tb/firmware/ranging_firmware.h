@@ -115,6 +115,11 @@ public:
         bool run_ahead = true;
         PipelineParams pipeline;
         CostParams cost;
+        // The host's CPU clock in seconds, read around the native kernels of every ranged
+        // pair (host_kernel_cpu_s()): the run's cost split into kernels and platform is then
+        // measured rather than inferred. Unset: nothing is measured. Host-side only; it
+        // cannot change a simulated result.
+        std::function<double()> host_cpu_clock;
     };
     using ResultSink = std::function<void(const FrameResult&)>;
 
@@ -147,6 +152,11 @@ public:
     uint64_t fill_errors() const { return fill_errors_; }
     Task& task() { return *task_; }
     Hwi& isr() { return *isr_; }
+    // With Config::host_cpu_clock: host CPU seconds the native kernels took inside the run,
+    // over all ranged pairs and over the first one (which also pays for touching its fresh
+    // buffers); without the clock both are 0.
+    double host_kernel_cpu_s() const { return host_kernel_cpu_s_; }
+    double host_first_pair_kernel_cpu_s() const { return host_first_pair_kernel_cpu_s_; }
 
 private:
     static constexpr unsigned kCameras = 2;
@@ -196,6 +206,8 @@ private:
     std::array<uint64_t, 64> probe_fields_{};
     // Task state: the first stereo pair (field number) not yet consumed or dropped.
     uint64_t next_pair_ = 0;
+    double host_kernel_cpu_s_ = 0;
+    double host_first_pair_kernel_cpu_s_ = 0;
     // Ownership: ring slot owned per camera (-1 none).
     std::array<int, kCameras> owned_{-1, -1};
     std::vector<BufferRace> races_;

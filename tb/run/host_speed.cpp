@@ -2,7 +2,9 @@
 
 #include <systemc>
 
+#include <sys/resource.h>
 #include <algorithm>
+
 #include <ctime>
 #include <vector>
 
@@ -14,14 +16,22 @@ double process_cpu_s() {
     return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
 }
 
+uint64_t process_minor_faults() {
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    return static_cast<uint64_t>(usage.ru_minflt);
+}
+
 void HostSpeedProbe::start() {
-    cpu0_ = process_cpu_s();
+    faults0_ = process_minor_faults();
     delta0_ = sc_core::sc_delta_count();
+    cpu0_ = process_cpu_s();
 }
 
 void HostSpeedProbe::stop() {
     cpu_s_ = process_cpu_s() - cpu0_;
     delta_cycles_ = sc_core::sc_delta_count() - delta0_;
+    minor_faults_ = process_minor_faults() - faults0_;
 }
 
 std::optional<double> native_kernel_cpu_ms(const FrameResult& frame, const PipelineParams& params,
@@ -39,7 +49,8 @@ std::optional<double> native_kernel_cpu_ms(const FrameResult& frame, const Pipel
 }
 
 nlohmann::json host_speed_json(double cpu_s, uint64_t delta_cycles, double sim_s,
-                               uint64_t frames_ranged, std::optional<double> kernel_ms) {
+                               uint64_t frames_ranged, std::optional<double> kernel_ms,
+                               std::optional<KernelsInRun> in_run) {
     const double cpu = cpu_s;
     nlohmann::json j = {
         {"cpu_s", cpu},
@@ -54,6 +65,13 @@ nlohmann::json host_speed_json(double cpu_s, uint64_t delta_cycles, double sim_s
             j["kernel_ms"] = *kernel_ms;
             j["platform_ms"] = frame_ms - *kernel_ms;
             j["modelling_overhead"] = frame_ms / *kernel_ms - 1.0;
+        }
+        if (in_run) {
+            const double kernel_in_run_ms =
+                in_run->cpu_s * 1e3 / static_cast<double>(frames_ranged);
+            j["kernel_in_run_ms"] = kernel_in_run_ms;
+            j["kernel_first_pair_ms"] = in_run->first_pair_cpu_s * 1e3;
+            j["platform_in_run_ms"] = frame_ms - kernel_in_run_ms;
         }
     }
     return j;

@@ -17,21 +17,36 @@ namespace dm642 {
 // CPU time of the whole process (every thread: OpenCV may use its pool) in seconds.
 double process_cpu_s();
 
-// Brackets the simulation: CPU seconds and delta cycles (sc_delta_count) between start() and
-// stop(). CPU time rather than wall time, so the ratio means "on one core" even on a loaded
-// machine.
+// Minor page faults of the process so far (first touches of fresh memory). Counted because
+// on the paravirtualised VMs we measure on one costs ~15 us of CPU (docs/performance.md), so a
+// short run's first touches weigh as much as its platform modelling.
+uint64_t process_minor_faults();
+
+// Brackets the simulation: CPU seconds, delta cycles (sc_delta_count) and minor page faults
+// between start() and stop(). CPU time rather than wall time, so the ratio means "on one
+// core" even on a loaded machine.
 class HostSpeedProbe {
 public:
     void start();
     void stop();
     double cpu_s() const { return cpu_s_; }
     uint64_t delta_cycles() const { return delta_cycles_; }
+    uint64_t minor_faults() const { return minor_faults_; }
 
 private:
     double cpu0_ = 0;
     uint64_t delta0_ = 0;
+    uint64_t faults0_ = 0;
     double cpu_s_ = 0;
     uint64_t delta_cycles_ = 0;
+    uint64_t minor_faults_ = 0;
+};
+
+// The native kernels' host CPU inside the simulation, as the firmware measured it
+// (RangingFirmware::host_kernel_cpu_s and host_first_pair_kernel_cpu_s).
+struct KernelsInRun {
+    double cpu_s = 0;
+    double first_pair_cpu_s = 0;
 };
 
 // Median CPU milliseconds of `runs` native run_pipeline calls on the frame's captured fields
@@ -42,12 +57,19 @@ std::optional<double> native_kernel_cpu_ms(const FrameResult& frame, const Pipel
 
 // report.json host.speed: cpu_s, sim_to_cpu, delta_cycles, delta_cycles_per_cpu_s, and when
 // kernel_ms is known the per-frame split {frame_cpu_ms, kernel_ms, platform_ms} and
-// modelling_overhead = run CPU time / (ranged frames x kernel_ms) - 1.
+// modelling_overhead = run CPU time / (ranged frames x kernel_ms) - 1. With `in_run` and a
+// ranged frame, also the split measured inside the run: kernel_in_run_ms (per ranged frame),
+// kernel_first_pair_ms and platform_in_run_ms = frame_cpu_ms - kernel_in_run_ms.
 nlohmann::json host_speed_json(double cpu_s, uint64_t delta_cycles, double sim_s,
-                               uint64_t frames_ranged, std::optional<double> kernel_ms);
+                               uint64_t frames_ranged, std::optional<double> kernel_ms,
+                               std::optional<KernelsInRun> in_run = std::nullopt);
 inline nlohmann::json host_speed_json(const HostSpeedProbe& probe, double sim_s,
-                                      uint64_t frames_ranged, std::optional<double> kernel_ms) {
-    return host_speed_json(probe.cpu_s(), probe.delta_cycles(), sim_s, frames_ranged, kernel_ms);
+                                      uint64_t frames_ranged, std::optional<double> kernel_ms,
+                                      std::optional<KernelsInRun> in_run = std::nullopt) {
+    nlohmann::json j = host_speed_json(probe.cpu_s(), probe.delta_cycles(), sim_s, frames_ranged,
+                                       kernel_ms, in_run);
+    j["minor_faults"] = probe.minor_faults();
+    return j;
 }
 
 }  // namespace dm642

@@ -160,6 +160,7 @@ int run_scenario(const RunOptions& options) {
     RangingFirmware::Config fw_config = RangingFirmware::config_from(config);
     fw_config.keep_stage_frames = 1;  // Fig. 9, the GT comparison and the host re-run
     fw_config.distance_roi = scenario.ground_truth.roi;
+    fw_config.host_cpu_clock = process_cpu_s;  // host.speed's kernel/platform split
     {
         const CaptureGeometry field{1, config.get_bool("vp.scale_half")};
         const cv::Rect roi = scenario.ground_truth.roi;
@@ -354,8 +355,9 @@ int run_scenario(const RunOptions& options) {
     nlohmann::json report =
         make_report_json(obs, checks, totals, config.to_json(), scenario_to_json(scenario), host,
                          exit_code, scenario.expect.exit_code);
-    report["host"]["speed"] =
-        host_speed_json(speed, host.sim_s, static_cast<uint64_t>(obs.frames.size()), kernel_ms);
+    report["host"]["speed"] = host_speed_json(
+        speed, host.sim_s, static_cast<uint64_t>(obs.frames.size()), kernel_ms,
+        KernelsInRun{firmware.host_kernel_cpu_s(), firmware.host_first_pair_kernel_cpu_s()});
     report["faults"] = fault_report.json;
     report["verdict"]["interrupted"] = !interrupted_by.empty();
     if (!interrupted_by.empty())

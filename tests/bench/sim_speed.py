@@ -10,6 +10,10 @@ a few repetitions each, and prints medians from report.json `host` (see docs/per
   kernel_ms      the native kernels on the first ranged pair, CPU ms (host.speed.kernel_ms)
   platform_ms    CPU ms per ranged frame minus kernel_ms
   overhead       run CPU / (ranged frames x kernel_ms) - 1
+  kin_run_ms     the kernels' CPU inside the run per ranged frame, as the firmware measured it
+                 (host.speed.kernel_in_run_ms; first pair's buffers and cold caches included)
+  plat_run_ms    CPU ms per ranged frame minus kin_run_ms: the platform, measured in the run
+  faults         minor page faults of the simulation (host.speed.minor_faults)
   process_cpu_s  the whole process (start-up, image decoding, reports included)
 
 Usage: tests/bench/sim_speed.py [--bin build/release/bin/dm642tb]
@@ -79,6 +83,9 @@ def run_once(binary, scenario, frames, out_dir, assignments=()):
         "kernel_ms": speed.get("kernel_ms"),
         "platform_ms": speed.get("platform_ms"),
         "overhead": speed.get("modelling_overhead"),
+        "kernel_in_run_ms": speed.get("kernel_in_run_ms"),
+        "platform_in_run_ms": speed.get("platform_in_run_ms"),
+        "minor_faults": speed.get("minor_faults"),
         "rss_mb": host["peak_rss_mb"],
         "process_cpu_s": process_cpu,
     }
@@ -97,7 +104,7 @@ def print_table(binary, scenario, reps, counts, results):
     print(f"binary {binary}, scenario {os.path.relpath(scenario, ROOT)}, "
           f"{reps} repetitions, medians")
     print("frames ranged sim_s  cpu_s  sim/cpu sim/wall delta/s  kernel_ms platform_ms "
-          "overhead process_cpu_s rss_mb")
+          "overhead kin_run_ms plat_run_ms faults process_cpu_s rss_mb")
     for n in counts:
         rows = results[n]
         ov = median(rows, "overhead")
@@ -106,6 +113,9 @@ def print_table(binary, scenario, reps, counts, results):
               f"{median(rows, 'sim_to_wall'):8.2f} {fmt(median(rows, 'delta_per_s'), '7.3g')} "
               f"{fmt(median(rows, 'kernel_ms'), '9.2f')} {fmt(median(rows, 'platform_ms'), '11.2f')} "
               f"{'-' if ov is None else format(100 * ov, '7.0f') + '%'} "
+              f"{fmt(median(rows, 'kernel_in_run_ms'), '10.2f')} "
+              f"{fmt(median(rows, 'platform_in_run_ms'), '11.2f')} "
+              f"{fmt(median(rows, 'minor_faults'), '6.0f')} "
               f"{median(rows, 'process_cpu_s'):13.3f} {median(rows, 'rss_mb'):6.1f}")
 
 

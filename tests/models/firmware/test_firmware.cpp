@@ -76,7 +76,7 @@ struct Bench {
     // `overrides`: platform parameters set before the board is built (NAME, VALUE).
     Bench(uint64_t frames, unsigned ring, bool keep_maps, Board::Options options = {},
           const std::vector<std::pair<std::string, std::string>>& overrides = {},
-          bool run_ahead = true) {
+          bool run_ahead = true, std::function<double()> host_cpu_clock = {}) {
         cfg.set("run.frames", std::to_string(frames), "test");
         for (const auto& [name, value] : overrides)
             cfg.set(name, value, "test");
@@ -87,6 +87,7 @@ struct Bench {
         fc.ring_buffers = ring;
         fc.keep_maps = keep_maps;
         fc.run_ahead = run_ahead;
+        fc.host_cpu_clock = std::move(host_cpu_clock);
         RectifiedGeometry g;
         g.fx = g.fy = 400;
         g.cx_left = g.cx_right = 180;
@@ -260,6 +261,51 @@ TEST(Firmware, TwoRunsGiveIdenticalResults) {
     std::printf("%s", a.c_str());
     EXPECT_NE(a.find("gaussian:"), std::string::npos);
     EXPECT_EQ(a, b);
+}
+
+// The host CPU split of report.json host.speed: the firmware reads the host clock around its
+// native kernels only. With simulated time standing in for the clock, the kernels (which take
+// no simulated time) must measure exactly 0 while the charges between them advance the clock
+// by the whole ranging; with a clock that ticks once per reading, each pair measures one tick
+// per charged stage.
+TEST(Firmware, HostKernelCpuIsReadAroundTheNativeKernelsOnly) {
+    auto run = [](bool simulated_clock) {
+        return run_in_child([simulated_clock] {
+            double ticks = 0;
+            std::function<double()> clock =
+                simulated_clock
+                    ? std::function<double()>([] { return sc_core::sc_time_stamp().to_seconds(); })
+                    : std::function<double()>([&ticks] { return ++ticks; });
+            Bench b(3, 4, false, {}, {}, true, clock);
+            b.run(3);
+            std::ostringstream o;
+            o << b.results.size() << ' ' << (b.results.empty() ? 0 : b.results[0].kernels.size())
+              << ' ' << b.fw->host_kernel_cpu_s() << ' ' << b.fw->host_first_pair_kernel_cpu_s();
+            return o.str();
+        });
+    };
+    std::istringstream simulated(run(true));
+    size_t frames = 0, stages = 0;
+    double total = -1, first = -1;
+    simulated >> frames >> stages >> total >> first;
+    ASSERT_GE(frames, 2u);
+    EXPECT_EQ(total, 0.0);
+    EXPECT_EQ(first, 0.0);
+
+    std::istringstream ticking(run(false));
+    ticking >> frames >> stages >> total >> first;
+    ASSERT_GE(frames, 2u);
+    ASSERT_GT(stages, 0u);
+    EXPECT_EQ(first, static_cast<double>(stages));
+    EXPECT_EQ(total, static_cast<double>(stages * frames));
+}
+
+TEST(Firmware, WithoutAHostClockNothingIsMeasured) {
+    Bench b(2, 4, false);
+    b.run(2);
+    ASSERT_GE(b.results.size(), 1u);
+    EXPECT_EQ(b.fw->host_kernel_cpu_s(), 0.0);
+    EXPECT_EQ(b.fw->host_first_pair_kernel_cpu_s(), 0.0);
 }
 
 // The kernels' external L2 line fills are real EMIF reads (master kL2Cache), so they queue

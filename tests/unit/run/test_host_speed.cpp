@@ -2,6 +2,9 @@
 // re-run it is based on.
 #include <gtest/gtest.h>
 
+#include <sys/mman.h>
+#include <unistd.h>
+
 #include <opencv2/core.hpp>
 
 #include "tb/run/host_speed.h"
@@ -20,6 +23,38 @@ TEST(HostSpeed, SplitsTheCpuTimePerRangedFrame) {
     EXPECT_DOUBLE_EQ(j["kernel_ms"].get<double>(), 50.0);
     EXPECT_DOUBLE_EQ(j["platform_ms"].get<double>(), 150.0);
     EXPECT_DOUBLE_EQ(j["modelling_overhead"].get<double>(), 3.0);
+}
+
+TEST(HostSpeed, SplitMeasuredInsideTheRunIsPerRangedFrame) {
+    // 2 s of CPU over 10 frames, of which the kernels took 0.5 s (0.08 s the first pair).
+    const nlohmann::json j = host_speed_json(2.0, 100, 4.0, 10, 40.0, KernelsInRun{0.5, 0.08});
+    EXPECT_DOUBLE_EQ(j["kernel_in_run_ms"].get<double>(), 50.0);
+    EXPECT_DOUBLE_EQ(j["kernel_first_pair_ms"].get<double>(), 80.0);
+    EXPECT_DOUBLE_EQ(j["platform_in_run_ms"].get<double>(), 150.0);
+    // The native reference keeps its own fields.
+    EXPECT_DOUBLE_EQ(j["platform_ms"].get<double>(), 160.0);
+    const nlohmann::json none = host_speed_json(2.0, 100, 4.0, 0, 40.0, KernelsInRun{0.5, 0.1});
+    EXPECT_FALSE(none.contains("kernel_in_run_ms"));
+    EXPECT_FALSE(host_speed_json(2.0, 100, 4.0, 10, 40.0).contains("kernel_in_run_ms"));
+}
+
+TEST(HostSpeed, ProbeCountsThePageFaultsOfItsWindow) {
+    // 64 fresh anonymous pages, each written once: one first-touch fault each (too small a
+    // mapping for a transparent huge page, so never fewer).
+    constexpr size_t kPages = 64;
+    const size_t page = static_cast<size_t>(sysconf(_SC_PAGESIZE));
+    void* map =
+        mmap(nullptr, kPages * page, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    ASSERT_NE(map, MAP_FAILED);
+    auto* bytes = static_cast<volatile char*>(map);
+    HostSpeedProbe probe;
+    probe.start();
+    for (size_t i = 0; i < kPages; ++i)
+        bytes[i * page] = 1;
+    probe.stop();
+    munmap(map, kPages * page);
+    EXPECT_GE(probe.minor_faults(), kPages);
+    EXPECT_LT(probe.minor_faults(), 10 * kPages);
 }
 
 TEST(HostSpeed, OmitsTheSplitWithoutFramesOrKernelTime) {
