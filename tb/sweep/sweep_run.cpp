@@ -9,12 +9,14 @@
 #include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
 #include <sstream>
 #include <thread>
 
@@ -84,19 +86,39 @@ std::string last_line(const fs::path& path) {
     return last;
 }
 
+// Threads of this process (/proc/self/task); 0 when unknown. A forked child has only the
+// forking thread, so a process with more (an OpenCV pool) must exec its points.
+size_t thread_count() {
+    std::error_code ec;
+    size_t n = 0;
+    for (fs::directory_iterator it("/proc/self/task", ec), end; !ec && it != end; it.increment(ec))
+        ++n;
+    return ec ? 0 : n;
+}
+
 // The child gets its own process group: a terminal's Ctrl-C reaches only the sweep, which
-// decides whether running points finish (first signal) or are stopped (second).
+// decides whether running points finish (first signal) or are stopped (second). With
+// `run_forked` it runs the point without exec, so it first drops what it inherited that an
+// exec would have reset: the sweep's signal handlers and its unflushed output.
 pid_t launch(const std::string& binary, const std::vector<std::string>& args,
-             const std::string& log_path) {
+             const std::string& log_path,
+             const std::function<int(std::vector<std::string>&)>* run_forked) {
     std::vector<char*> argv;
     argv.push_back(const_cast<char*>(binary.c_str()));
     for (const std::string& a : args)
         argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
+    std::cout.flush();
+    std::cerr.flush();
+    std::fflush(nullptr);
     const pid_t pid = fork();
     if (pid != 0)
         return pid;
     setpgid(0, 0);
+    if (run_forked != nullptr) {
+        std::signal(SIGINT, SIG_DFL);
+        std::signal(SIGTERM, SIG_DFL);
+    }
     sigset_t none;
     sigemptyset(&none);
     sigprocmask(SIG_SETMASK, &none, nullptr);
@@ -107,6 +129,22 @@ pid_t launch(const std::string& binary, const std::vector<std::string>& args,
     if (log >= 0) {
         dup2(log, 1);
         dup2(log, 2);
+    }
+    if (run_forked != nullptr) {
+        int code = 3;
+        try {
+            std::vector<std::string> command_line = {"dm642tb"};
+            command_line.insert(command_line.end(), args.begin(), args.end());
+            code = (*run_forked)(command_line);
+        } catch (const std::exception& e) {
+            std::cerr << "dm642tb: sweep: internal error in the point process: " << e.what()
+                      << '\n';
+        }
+        std::cout.flush();
+        std::cerr.flush();
+        std::fflush(nullptr);
+        // Not exit(): the sweep's static objects and atexit handlers are the parent's.
+        _exit(code);
     }
     execv(binary.c_str(), argv.data());
     static const char msg[] = "dm642tb: sweep: cannot execute the run binary\n";
@@ -151,6 +189,9 @@ int run_sweep(const SweepOptions& o) {
         throw_input_error("--jobs", std::to_string(o.jobs), "expected 1..1024");
     if (o.out_dir.empty())
         throw_input_error("--out", "", "an output folder is required");
+    // The sweep's own work needs no OpenCV pool, and without one it stays single-threaded,
+    // so its point processes can be forked without exec (SweepOptions::run_forked).
+    cv::setNumThreads(1);
     const Scenario scenario = load_scenario(o.scenario_path);
     spec.scenario_name = scenario.name;
 
@@ -250,7 +291,9 @@ int run_sweep(const SweepOptions& o) {
                 }
                 args.push_back("--out");
                 args.push_back(dir.string());
-                const pid_t pid = launch(binary, args, (dir / "run.log").string());
+                const bool fork_only = o.run_binary.empty() && o.run_forked && thread_count() == 1;
+                const pid_t pid = launch(binary, args, (dir / "run.log").string(),
+                                         fork_only ? &o.run_forked : nullptr);
                 if (pid < 0)
                     throw std::runtime_error("fork failed: " + std::string(strerror(errno)));
                 running[pid] = {todo[next - 1], std::chrono::steady_clock::now()};
