@@ -15,19 +15,29 @@
 // nothing.
 #pragma once
 
+// Any C library header defines __GLIBC__ (through <features.h>); without one included first,
+// the test below would silently compile the policy away, as it did once when main.cpp lost
+// the headers it happened to include before this one.
+#include <cstdlib>
+
 #if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
 #include <malloc.h>
 #endif
 
 namespace dm642 {
 
-inline void keep_freed_memory_for_reuse() {
+// True when the policy is in effect (glibc accepted both values); false under
+// AddressSanitizer, with another C library, or when glibc refused a value (the defaults then
+// stay, which is only slower).
+inline bool keep_freed_memory_for_reuse() {
 #if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
     constexpr int kLargestHeapBlock = 32 << 20;
     constexpr int kFreeTopBeforeTrim = 256 << 20;
-    // mallopt returns 0 when a value is refused; the defaults then stay, which is only slower.
-    mallopt(M_MMAP_THRESHOLD, kLargestHeapBlock);
-    mallopt(M_TRIM_THRESHOLD, kFreeTopBeforeTrim);
+    const bool threshold = mallopt(M_MMAP_THRESHOLD, kLargestHeapBlock) != 0;
+    const bool trim = mallopt(M_TRIM_THRESHOLD, kFreeTopBeforeTrim) != 0;
+    return threshold && trim;
+#else
+    return false;
 #endif
 }
 

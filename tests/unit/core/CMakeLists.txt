@@ -1,3 +1,4 @@
 dm642_add_gtest(test_core_clock SOURCES test_clock.cpp LIBS dm642_model_core)
 dm642_add_gtest(test_core_peripheral SOURCES test_peripheral.cpp LIBS dm642_model_core)
 dm642_add_gtest(test_core_params SOURCES test_params.cpp LIBS dm642_model_core)
+dm642_add_gtest(test_core_host_allocator SOURCES test_host_allocator.cpp LIBS dm642_model_core)
