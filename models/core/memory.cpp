@@ -12,9 +12,8 @@ Memory::Memory(sc_core::sc_module_name name, uint64_t size_bytes, const ClockDom
     if (size_bytes == 0) {
         throw std::invalid_argument(std::string(this->name()) + ": size must be positive");
     }
-    storage_.reset(static_cast<uint8_t*>(std::calloc(size_bytes, 1)));
-    if (!storage_)
-        throw std::bad_alloc();
+    storage_ = std::unique_ptr<uint8_t[], FreeBytes>(
+        static_cast<uint8_t*>(allocate_zeroed_pages(size_bytes)), FreeBytes{size_bytes});
     size_ = size_bytes;
     in.register_b_transport(this, &Memory::transport);
     in.register_transport_dbg(this, &Memory::transport_dbg);

@@ -13,6 +13,7 @@
 #include <memory>
 
 #include "models/core/clock.h"
+#include "models/core/huge_pages.h"
 
 namespace dm642 {
 
@@ -67,10 +68,16 @@ public:
 
 private:
     struct FreeBytes {
-        void operator()(uint8_t* p) const { std::free(p); }
+        // Constructors rather than a member initializer: unique_ptr asks whether the deleter
+        // is default-constructible while Memory is still incomplete (CWG 1397).
+        FreeBytes() noexcept : size(0) {}
+        explicit FreeBytes(uint64_t bytes) noexcept : size(bytes) {}
+        void operator()(uint8_t* p) const { free_zeroed_pages(p, size); }
+        uint64_t size;
     };
-    // calloc'ed: large blocks come from the OS already zero, so the 32 MiB SDRAM costs
-    // neither a memset nor a page fault per page until the run touches it (flat memory).
+    // From the kernel already zero, so the 32 MiB SDRAM costs neither a memset nor a page
+    // fault per page until the run touches it (flat memory), and on huge pages where offered:
+    // the capture buffers fault in per 2 MiB, not per 4 KiB (models/core/huge_pages.h).
     std::unique_ptr<uint8_t[], FreeBytes> storage_;
     uint64_t size_ = 0;
     const ClockDomain& clock_;

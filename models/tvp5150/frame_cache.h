@@ -12,13 +12,16 @@
 #include <list>
 #include <vector>
 
+#include "models/core/huge_pages.h"
 #include "models/tvp5150/pal_fit.h"
 
 namespace dm642 {
 
 struct EncodedFrame {
     PalFit fit;
-    std::vector<uint8_t> bytes;  // 625 lines of bt656::kLineBytes, line 1 first
+    // 625 lines of bt656::kLineBytes, line 1 first; streamed through by the port, so on huge
+    // pages where offered (models/core/huge_pages.h).
+    std::vector<uint8_t, HugePageAllocator<uint8_t>> bytes;
     const uint8_t* line(int line) const;
 };
 
