@@ -22,7 +22,12 @@
 
 #if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
 #include <malloc.h>
+#include <sys/mman.h>
+#include <unistd.h>
 #endif
+
+#include <cstddef>
+#include <cstdint>
 
 namespace dm642 {
 
@@ -37,6 +42,36 @@ inline bool keep_freed_memory_for_reuse() {
     const bool trim = mallopt(M_TRIM_THRESHOLD, kFreeTopBeforeTrim) != 0;
     return threshold && trim;
 #else
+    return false;
+#endif
+}
+
+// For a process that will touch tens of MiB of heap (`dm642tb run`: the kernels' maps, the
+// trace): grows the heap's top by `reserve` bytes once and advises that range for
+// transparent huge pages, so its first touches fault per 2 MiB instead of per 4 KiB
+// (~1 350 faults of a 25-frame run, 10-15 us each on our VMs; docs/performance.md). The range
+// is only reserved: resident memory grows as it is touched, in 2 MiB steps. Needs
+// keep_freed_memory_for_reuse() first (its trim threshold keeps the range in the heap).
+// Returns whether the advice was taken; false under AddressSanitizer, with another C
+// library, or when the kernel has no transparent huge pages.
+inline bool back_heap_growth_with_huge_pages(size_t reserve = size_t{128} << 20) {
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+    constexpr uintptr_t kHuge = uintptr_t{2} << 20;
+    constexpr int kDefaultTopPad = 128 << 10;  // glibc's M_TOP_PAD default
+    if (reserve > size_t{1} << 30 || mallopt(M_TOP_PAD, static_cast<int>(reserve)) == 0)
+        return false;
+    const auto before = reinterpret_cast<uintptr_t>(sbrk(0));
+    // One allocation larger than any free space at the top makes malloc extend the heap by
+    // it plus the top pad. volatile: the compiler may otherwise drop the unused pair.
+    void* volatile grow = malloc(size_t{1} << 20);
+    free(grow);
+    const auto after = reinterpret_cast<uintptr_t>(sbrk(0));
+    mallopt(M_TOP_PAD, kDefaultTopPad);
+    const uintptr_t begin = (before + kHuge - 1) & ~(kHuge - 1);
+    const uintptr_t end = after & ~(kHuge - 1);
+    return end > begin && madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE) == 0;
+#else
+    (void)reserve;
     return false;
 #endif
 }

@@ -4,11 +4,9 @@
 // CPU each on the paravirtualised VMs we measure on (tests/bench/bench_page_faults.cpp); on a
 // 2 MiB page one fault covers 512 of them, so a short run no longer spends a quarter of its
 // simulation faulting in the capture buffers and frames (docs/performance.md, "Ninth
-// session"). The price is resident memory in 2 MiB steps.
-//
-// Only for buffers that are streamed through (memcpy, memchr): the kernels' maps stay on the
-// ordinary heap, where huge pages measured slower (physically contiguous maps collide in the
-// cache).
+// session"). The price is resident memory in 2 MiB steps, so it is for blocks of their own
+// of at least half a huge page; the run's heap gets the same advice as a whole
+// (back_heap_growth_with_huge_pages in host_allocator.h).
 #pragma once
 
 #include <cstddef>

@@ -16,6 +16,7 @@
 #include "kernels/io.h"
 #include "kernels/triangulation.h"
 #include "models/board/board.h"
+#include "models/core/host_allocator.h"
 #include "tb/firmware/ranging_firmware.h"
 #include "tb/run/checks.h"
 #include "tb/run/fault_checks.h"
@@ -83,6 +84,8 @@ int run_scenario(const RunOptions& options) {
     // worker threads made the run's own work depend on the host's scheduling: the callgrind
     // speed guard, which counts the simulating thread, moved by 0.6% between runs.
     cv::setNumThreads(1);
+    // A run touches tens of MiB of heap; fault it in per huge page (host_allocator.h).
+    back_heap_growth_with_huge_pages();
     const Scenario scenario = load_scenario(options.scenario_path);
     const Config config = make_run_config(scenario, options.set_assignments);
 

@@ -6,8 +6,12 @@
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 
+#include <cinttypes>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <string>
 
 namespace dm642 {
 namespace {
@@ -56,6 +60,42 @@ TEST(HostAllocator, AFreedMapIsReusedWithoutNewPageFaults) {
     const long again = touch_and_free(kMap);
     ASSERT_GT(first, 0);
     EXPECT_LT(again, first / 10) << "first " << first << " faults, again " << again;
+}
+
+// The VmFlags of the mapping that holds `address` (/proc/self/smaps), empty when not found.
+std::string vm_flags_of(const void* address) {
+    std::ifstream smaps("/proc/self/smaps");
+    const auto at = reinterpret_cast<uintptr_t>(address);
+    std::string line;
+    bool inside = false;
+    while (std::getline(smaps, line)) {
+        uintptr_t begin = 0, end = 0;
+        if (std::sscanf(line.c_str(), "%" SCNxPTR "-%" SCNxPTR, &begin, &end) == 2 &&
+            line.find(':') > line.find(' ')) {
+            inside = begin <= at && at < end;
+            continue;
+        }
+        if (inside && line.rfind("VmFlags:", 0) == 0)
+            return line;
+    }
+    return "";
+}
+
+// The heap's growth reserved by back_heap_growth_with_huge_pages() carries the huge-page
+// advice ("hg" in VmFlags), and a block allocated after it lands there. (Whether the kernel
+// then backs it with huge pages depends on the host: tests/bench/bench_page_faults.cpp.)
+TEST(HostAllocator, HeapGrowthIsAdvisedForHugePages) {
+    if (!kPolicyApplies)
+        GTEST_SKIP() << "AddressSanitizer's allocator";
+    ASSERT_TRUE(keep_freed_memory_for_reuse());
+    if (!back_heap_growth_with_huge_pages(size_t{64} << 20))
+        GTEST_SKIP() << "no transparent huge pages on this kernel";
+    void* volatile block = std::malloc(size_t{8} << 20);
+    ASSERT_NE(block, nullptr);
+    // Its middle: the block may begin below the first 2 MiB boundary of the growth.
+    const std::string flags = vm_flags_of(static_cast<char*>(block) + (size_t{4} << 20));
+    std::free(block);
+    EXPECT_NE(flags.find(" hg"), std::string::npos) << flags;
 }
 
 }  // namespace
