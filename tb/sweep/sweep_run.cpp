@@ -40,8 +40,8 @@ void on_sweep_stop_signal(int) {
         g_signals = g_signals + 1;
 }
 
-// SIGINT/SIGTERM only set a flag for the duration of the sweep; the loop looks at it between
-// polls.
+// SIGINT/SIGTERM only set a flag for the duration of the sweep (until its outputs are written);
+// the loop looks at it between polls.
 class StopSignals {
 public:
     StopSignals() {
@@ -259,8 +259,11 @@ int run_sweep(const SweepOptions& o) {
     std::map<pid_t, Running> running;
     size_t next = 0, finished = 0, failed = 0, stopped = 0;
     bool announced = false, killed = false;
+    // Until the outputs are written: a signal that arrives once the last point has ended
+    // (points that finish quickly after the first Ctrl-C) must not kill the sweep while it
+    // writes its results; it only counts, as during the run.
+    StopSignals signals;
     {
-        StopSignals signals;
         while (true) {
             if (g_signals >= 1 && !announced) {
                 announced = true;

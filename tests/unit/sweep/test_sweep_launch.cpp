@@ -6,6 +6,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -13,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "tb/cli/commands.h"
 #include "tb/sweep/sweep_run.h"
 
 namespace dm642 {
@@ -75,6 +77,48 @@ TEST(SweepLaunch, PointsRunInForkedChildrenWithTheirCommandLineAndDefaultSignals
         // The child's standard output goes to the point's log, as an exec'ed run's does.
         EXPECT_EQ(slurp(dir / "run.log"), "stdout of the point\n");
     }
+    fs::remove_all(out);
+}
+
+// A signal that reaches the sweep after its last point, while it writes the results, only
+// counts: the sweep still writes every output and returns. The sweep's plotting is the hook:
+// a `gnuplot` first on PATH that sends SIGTERM to its parent, the sweep. (The points run
+// the real `dm642tb run`, in forked children with the real gnuplot.)
+TEST(SweepLaunch, ASignalWhileTheResultsAreWrittenDoesNotKillTheSweep) {
+    const fs::path out =
+        fs::path(::testing::TempDir()) / ("sweep_late_" + std::to_string(getpid()));
+    const fs::path fake_bin = out / "fake_bin";
+    fs::remove_all(out);
+    fs::create_directories(fake_bin);
+    {
+        std::ofstream gnuplot(fake_bin / "gnuplot");
+        gnuplot << "#!/bin/sh\nkill -TERM $PPID\nexit 1\n";
+    }
+    fs::permissions(fake_bin / "gnuplot", fs::perms::owner_all);
+    const std::string path = std::getenv("PATH") ? std::getenv("PATH") : "/usr/bin:/bin";
+    setenv("PATH", (fake_bin.string() + ":" + path).c_str(), 1);
+
+    SweepOptions o;
+    o.scenario_path = std::string(DM642_SOURCE_DIR) + "/traces/default/scenario.yaml";
+    o.grids = {"cpu.clock_mhz=600,700"};
+    o.sets = {"run.frames=2", "run.trace=false"};
+    o.jobs = 1;
+    o.out_dir = (out / "sweep").string();
+    o.run_forked = [path](std::vector<std::string>& argv) {
+        setenv("PATH", path.c_str(), 1);
+        std::vector<char*> args;
+        for (std::string& a : argv)
+            args.push_back(a.data());
+        args.push_back(nullptr);
+        return cli::run_command_line(static_cast<int>(argv.size()), args.data());
+    };
+    const int code = run_sweep(o);
+    setenv("PATH", path.c_str(), 1);
+    // Both points have their reports, so the sweep is complete (its plots failed: no SVGs).
+    EXPECT_EQ(code, 0);
+    for (const char* name : {"results.csv", "summary.md", "host.json", "sweep.json"})
+        EXPECT_TRUE(fs::exists(out / "sweep" / name)) << name;
+    EXPECT_NE(slurp(out / "sweep" / "sweep.json").find("\"complete\""), std::string::npos);
     fs::remove_all(out);
 }
 
