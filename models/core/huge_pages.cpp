@@ -2,6 +2,7 @@
 
 #include <sys/mman.h>
 
+#include <cstdint>
 #include <cstdlib>
 
 namespace dm642 {
@@ -32,7 +33,8 @@ void* allocate_zeroed_pages(size_t bytes) {
     const uintptr_t aligned = (base + kHugePageBytes - 1) & ~(uintptr_t{kHugePageBytes} - 1);
     if (aligned > base)
         munmap(raw, aligned - base);
-    const uintptr_t tail = base + size + kHugePageBytes - (aligned + size);
+    // What is left of the extra huge page after the aligned block.
+    const uintptr_t tail = base + kHugePageBytes - aligned;
     if (tail > 0)
         munmap(reinterpret_cast<void*>(aligned + size), tail);
     // Advice only: with THP off the memory is ordinary pages, still zeroed.

@@ -2,9 +2,7 @@
 // full|ofat] [--jobs N] [--shard I/N] --out DIR` and `dm642tb sweep-merge DIR... --out DIR`
 // (tb/sweep/sweep_run.h, docs/what-if.md).
 #include <memory>
-#include <string>
 #include <thread>
-#include <vector>
 
 #include "tb/cli/cli_support.h"
 #include "tb/cli/commands.h"
@@ -33,13 +31,7 @@ Command add_sweep_command(CLI::App& app) {
         ->check(CLI::Range(size_t{1}, size_t{1024}));
     sub->add_option("--shard", o->shard, "run only share I of N (points with index % N == I-1)");
     sub->add_option("--out", o->out_dir, "output folder (rerunning into it resumes)")->required();
-    o->run_forked = [](std::vector<std::string>& command_line) {
-        std::vector<char*> argv;
-        for (std::string& a : command_line)
-            argv.push_back(a.data());
-        argv.push_back(nullptr);
-        return run_command_line(static_cast<int>(command_line.size()), argv.data());
-    };
+    o->run_forked = run_command_line;
     return {sub, [o]() { return run_sweep(*o); }};
 }
 

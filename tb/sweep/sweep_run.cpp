@@ -101,8 +101,7 @@ size_t thread_count() {
 // `run_forked` it runs the point without exec, so it first drops what it inherited that an
 // exec would have reset: the sweep's signal handlers and its unflushed output.
 pid_t launch(const std::string& binary, const std::vector<std::string>& args,
-             const std::string& log_path,
-             const std::function<int(std::vector<std::string>&)>* run_forked) {
+             const std::string& log_path, const std::function<int(int, char**)>* run_forked) {
     std::vector<char*> argv;
     argv.push_back(const_cast<char*>(binary.c_str()));
     for (const std::string& a : args)
@@ -133,9 +132,7 @@ pid_t launch(const std::string& binary, const std::vector<std::string>& args,
     if (run_forked != nullptr) {
         int code = 3;
         try {
-            std::vector<std::string> command_line = {"dm642tb"};
-            command_line.insert(command_line.end(), args.begin(), args.end());
-            code = (*run_forked)(command_line);
+            code = (*run_forked)(static_cast<int>(argv.size() - 1), argv.data());
         } catch (const std::exception& e) {
             std::cerr << "dm642tb: sweep: internal error in the point process: " << e.what()
                       << '\n';

@@ -46,13 +46,13 @@ TEST(SweepLaunch, PointsRunInForkedChildrenWithTheirCommandLineAndDefaultSignals
     o.jobs = 2;
     o.out_dir = out.string();
     const pid_t sweep_pid = getpid();
-    o.run_forked = [sweep_pid](std::vector<std::string>& argv) {
+    o.run_forked = [sweep_pid](int argc, char** argv) {
         // The --out folder is the last argument; write what the child saw there.
-        std::ofstream f(fs::path(argv.back()) / "child.txt");
+        std::ofstream f(fs::path(argv[argc - 1]) / "child.txt");
         f << (getpid() != sweep_pid) << ' ' << handler_is_default(SIGINT) << ' '
-          << handler_is_default(SIGTERM) << '\n';
-        for (const std::string& a : argv)
-            f << a << '\n';
+          << handler_is_default(SIGTERM) << ' ' << (argv[argc] == nullptr) << '\n';
+        for (int i = 0; i < argc; ++i)
+            f << argv[i] << '\n';
         std::cout << "stdout of the point\n";
         return 0;
     };
@@ -65,11 +65,12 @@ TEST(SweepLaunch, PointsRunInForkedChildrenWithTheirCommandLineAndDefaultSignals
         std::istringstream lines(child);
         std::string flags, program, command, scenario;
         std::getline(lines, flags);
-        EXPECT_EQ(flags, "1 1 1") << id << ": another process, SIGINT and SIGTERM default";
+        EXPECT_EQ(flags, "1 1 1 1")
+            << id << ": another process, SIGINT and SIGTERM default, argv null-terminated";
         std::getline(lines, program);
         std::getline(lines, command);
         std::getline(lines, scenario);
-        EXPECT_EQ(program, "dm642tb");
+        EXPECT_FALSE(program.empty());  // the sweep's own binary, as an exec'ed point has
         EXPECT_EQ(command, "run");
         EXPECT_EQ(scenario, o.scenario_path);
         EXPECT_NE(child.find("--set\nrun.frames=2\n"), std::string::npos) << child;
@@ -104,13 +105,9 @@ TEST(SweepLaunch, ASignalWhileTheResultsAreWrittenDoesNotKillTheSweep) {
     o.sets = {"run.frames=2", "run.trace=false"};
     o.jobs = 1;
     o.out_dir = (out / "sweep").string();
-    o.run_forked = [path](std::vector<std::string>& argv) {
+    o.run_forked = [path](int argc, char** argv) {
         setenv("PATH", path.c_str(), 1);
-        std::vector<char*> args;
-        for (std::string& a : argv)
-            args.push_back(a.data());
-        args.push_back(nullptr);
-        return cli::run_command_line(static_cast<int>(argv.size()), args.data());
+        return cli::run_command_line(argc, argv);
     };
     const int code = run_sweep(o);
     setenv("PATH", path.c_str(), 1);
