@@ -223,14 +223,17 @@ namespace {
 // is not the point's result), what finished stays, and the rerun completes the sweep.
 TEST(SweepCli, SecondSignalStopsRunningPointsWhichRunAgainOnResume) {
     const fs::path out = fresh_dir("interrupt2");
-    const std::vector<std::string> args = {"sweep",  kScenario, "--grid", "run.frames=1,8,9,10",
+    const std::vector<std::string> args = {"sweep",  kScenario, "--grid", "run.frames=1,24,9,10",
                                            "--jobs", "1",       "--out",  out.string()};
     const pid_t pid = spawn_dm642tb(args, fs::path(DM642_SYSTEM_OUT) / "logs" / "interrupt2.err");
     ASSERT_GE(pid, 0);
-    // p0001 (8 frames) is running once p0000 has finished.
+    // p0001 (24 frames, ~0.4 s in a Release build) is running once p0000 has finished, and
+    // still is at the second signal, two of the sweep's 50 ms polls later: were it done, the
+    // sweep could have finished too, and the second signal would meet a process past its
+    // handlers (points run forked, so they no longer pay a process start).
     EXPECT_TRUE(wait_for_file(out / "points/p0000/point.json"));
     kill(pid, SIGTERM);
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
     kill(pid, SIGTERM);
     int status = 0;
     waitpid(pid, &status, 0);
