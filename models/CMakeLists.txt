@@ -9,6 +9,7 @@ add_library(dm642_model_core STATIC
     core/platform_params.cpp
     core/memory.cpp
     core/huge_pages.cpp
+    core/host_process.cpp
 )
 target_include_directories(dm642_model_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dm642_model_core PUBLIC dm642_systemc dm642_kernels yaml-cpp

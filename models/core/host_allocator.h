@@ -22,12 +22,13 @@
 
 #if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
 #include <malloc.h>
-#include <sys/mman.h>
 #include <unistd.h>
 #endif
 
 #include <cstddef>
 #include <cstdint>
+
+#include "models/core/huge_pages.h"
 
 namespace dm642 {
 
@@ -56,7 +57,6 @@ inline bool keep_freed_memory_for_reuse() {
 // library, or when the kernel has no transparent huge pages.
 inline bool back_heap_growth_with_huge_pages(size_t reserve = size_t{128} << 20) {
 #if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
-    constexpr uintptr_t kHuge = uintptr_t{2} << 20;
     constexpr int kDefaultTopPad = 128 << 10;  // glibc's M_TOP_PAD default
     if (reserve > size_t{1} << 30 || mallopt(M_TOP_PAD, static_cast<int>(reserve)) == 0)
         return false;
@@ -67,9 +67,7 @@ inline bool back_heap_growth_with_huge_pages(size_t reserve = size_t{128} << 20)
     free(grow);
     const auto after = reinterpret_cast<uintptr_t>(sbrk(0));
     mallopt(M_TOP_PAD, kDefaultTopPad);
-    const uintptr_t begin = (before + kHuge - 1) & ~(kHuge - 1);
-    const uintptr_t end = after & ~(kHuge - 1);
-    return end > begin && madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE) == 0;
+    return advise_huge_pages_within(before, after);
 #else
     (void)reserve;
     return false;

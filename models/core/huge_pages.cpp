@@ -30,7 +30,7 @@ void* allocate_zeroed_pages(size_t bytes) {
     if (raw == MAP_FAILED)
         throw std::bad_alloc();
     const auto base = reinterpret_cast<uintptr_t>(raw);
-    const uintptr_t aligned = (base + kHugePageBytes - 1) & ~(uintptr_t{kHugePageBytes} - 1);
+    const uintptr_t aligned = huge_page_ceil(base);
     if (aligned > base)
         munmap(raw, aligned - base);
     // What is left of the extra huge page after the aligned block.
@@ -40,6 +40,13 @@ void* allocate_zeroed_pages(size_t bytes) {
     // Advice only: with THP off the memory is ordinary pages, still zeroed.
     madvise(reinterpret_cast<void*>(aligned), size, MADV_HUGEPAGE);
     return reinterpret_cast<void*>(aligned);
+}
+
+bool advise_huge_pages_within(uintptr_t begin, uintptr_t end) noexcept {
+    const uintptr_t first = huge_page_ceil(begin);
+    const uintptr_t last = huge_page_floor(end);
+    return last > first &&
+           madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE) == 0;
 }
 
 void free_zeroed_pages(void* p, size_t bytes) noexcept {

@@ -26,6 +26,19 @@ inline constexpr size_t kHugePageMinimumBytes = kHugePageBytes / 2;
 void* allocate_zeroed_pages(size_t bytes);
 void free_zeroed_pages(void* p, size_t bytes) noexcept;
 
+// The first huge-page boundary at or after `address`, and the last at or before it.
+constexpr uintptr_t huge_page_ceil(uintptr_t address) {
+    return (address + kHugePageBytes - 1) & ~(uintptr_t{kHugePageBytes} - 1);
+}
+constexpr uintptr_t huge_page_floor(uintptr_t address) {
+    return address & ~(uintptr_t{kHugePageBytes} - 1);
+}
+
+// Advises the whole huge pages inside [begin, end) for transparent huge pages (memory that is
+// already the process's, such as the heap's top). False when the range holds no whole huge
+// page or the kernel refused the advice.
+bool advise_huge_pages_within(uintptr_t begin, uintptr_t end) noexcept;
+
 // The same as a standard allocator for std::vector (zeroed memory, so a resize() to the final
 // size costs no page faults until the bytes are written).
 template <class T>

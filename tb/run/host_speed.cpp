@@ -2,25 +2,10 @@
 
 #include <systemc>
 
-#include <sys/resource.h>
 #include <algorithm>
-
-#include <ctime>
 #include <vector>
 
 namespace dm642 {
-
-double process_cpu_s() {
-    timespec ts{};
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
-}
-
-uint64_t process_minor_faults() {
-    rusage usage{};
-    getrusage(RUSAGE_SELF, &usage);
-    return static_cast<uint64_t>(usage.ru_minflt);
-}
 
 void HostSpeedProbe::start() {
     faults0_ = process_minor_faults();

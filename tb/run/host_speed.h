@@ -10,17 +10,10 @@
 #include <optional>
 
 #include "kernels/pipeline.h"
+#include "models/core/host_process.h"
 #include "tb/firmware/ranging_firmware.h"
 
 namespace dm642 {
-
-// CPU time of the whole process (every thread: OpenCV may use its pool) in seconds.
-double process_cpu_s();
-
-// Minor page faults of the process so far (first touches of fresh memory). Counted because
-// on the paravirtualised VMs we measure on one costs ~15 us of CPU (docs/performance.md), so a
-// short run's first touches weigh as much as its platform modelling.
-uint64_t process_minor_faults();
 
 // Brackets the simulation: CPU seconds, delta cycles (sc_delta_count) and minor page faults
 // between start() and stop(). CPU time rather than wall time, so the ratio means "on one

@@ -1,11 +1,8 @@
 #include "tb/run/interrupt.h"
 
-#include <unistd.h>
-
 #include <systemc>
 
 #include <csignal>
-#include <cstdio>
 #include <vector>
 
 namespace dm642 {
@@ -50,20 +47,6 @@ const char* InterruptGuard::signal_name() {
         default:
             return "";
     }
-}
-
-double resident_mb() {
-    std::FILE* f = std::fopen("/proc/self/statm", "r");
-    if (f == nullptr)
-        return 0;
-    unsigned long size = 0;
-    unsigned long resident = 0;
-    const int n = std::fscanf(f, "%lu %lu", &size, &resident);
-    std::fclose(f);
-    if (n != 2)
-        return 0;
-    return static_cast<double>(resident) * static_cast<double>(::sysconf(_SC_PAGESIZE)) /
-           (1024.0 * 1024.0);
 }
 
 namespace {

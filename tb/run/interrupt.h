@@ -30,7 +30,4 @@ public:
 // Call between sc_start calls, before the models go out of scope.
 void unwind_suspended_threads();
 
-// Resident set size now (not the peak), from /proc/self/statm; 0 when unavailable.
-double resident_mb();
-
 }  // namespace dm642

@@ -1,7 +1,6 @@
 #include "tb/run/run.h"
 
 #include <fmt/format.h>
-#include <sys/resource.h>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <systemc>
@@ -17,6 +16,7 @@
 #include "kernels/triangulation.h"
 #include "models/board/board.h"
 #include "models/core/host_allocator.h"
+#include "models/core/host_process.h"
 #include "tb/firmware/ranging_firmware.h"
 #include "tb/run/checks.h"
 #include "tb/run/fault_checks.h"
@@ -49,12 +49,6 @@ constexpr size_t kRssSampleFrame = 100;
 const char* fifo_name(unsigned f) {
     static const char* names[] = {"Y", "Cb", "Cr"};
     return names[f];
-}
-
-double peak_rss_mb() {
-    rusage usage{};
-    getrusage(RUSAGE_SELF, &usage);
-    return static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux: kilobytes
 }
 
 }  // namespace
@@ -186,7 +180,7 @@ int run_scenario(const RunOptions& options) {
     RangingFirmware firmware(board, config, fw_config, geometry, [&](const FrameResult& r) {
         obs.frames.push_back(r);
         if (obs.frames.size() == kRssSampleFrame)
-            rss_at_sample_mb = resident_mb();
+            rss_at_sample_mb = process_resident_mb();
         ++since_progress;
         const double sim = sc_core::sc_time_stamp().to_seconds();
         if (since_progress >= 5 || sim - last_progress_s >= 0.5) {
@@ -254,7 +248,7 @@ int run_scenario(const RunOptions& options) {
     speed.stop();
     const double wall = wall_s();
     // Before the checkers and the report JSON are built, so it measures the simulation.
-    const double rss_end_mb = resident_mb();
+    const double rss_end_mb = process_resident_mb();
 
     // --- Observations for the checkers
     obs.budget_ms = config.get_double("budget.frame_ms");
@@ -344,7 +338,7 @@ int run_scenario(const RunOptions& options) {
     const std::optional<double> kernel_ms =
         obs.frames.empty() ? std::nullopt
                            : native_kernel_cpu_ms(obs.frames.front(), fw_config.pipeline);
-    HostStats host{wall, sc_core::sc_time_stamp().to_seconds(), peak_rss_mb(), nullptr};
+    HostStats host{wall, sc_core::sc_time_stamp().to_seconds(), process_peak_rss_mb(), nullptr};
     // Table 3's host column: the same kernels natively on the first ranged pair, after the
     // simulation so its wall time is not in host.wall_s.
     if (!obs.frames.empty()) {

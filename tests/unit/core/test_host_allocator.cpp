@@ -4,7 +4,6 @@
 #include "models/core/host_allocator.h"
 
 #include <gtest/gtest.h>
-#include <sys/resource.h>
 
 #include <cinttypes>
 #include <cstdio>
@@ -13,26 +12,22 @@
 #include <fstream>
 #include <string>
 
+#include "models/core/host_process.h"
+
 namespace dm642 {
 namespace {
-
-long minor_faults() {
-    rusage usage{};
-    getrusage(RUSAGE_SELF, &usage);
-    return usage.ru_minflt;
-}
 
 // Writes every page of a fresh block of `bytes`, frees it, and returns the page faults that
 // took.
 long touch_and_free(size_t bytes) {
-    const long before = minor_faults();
+    const long before = static_cast<long>(process_minor_faults());
     auto* block = static_cast<char*>(std::malloc(bytes));
     if (block == nullptr)
         return -1;
     std::memset(block, 1, bytes);
     // The block escapes, so the compiler cannot drop the malloc, memset and free as unused.
     asm volatile("" : : "r"(block) : "memory");
-    const long faults = minor_faults() - before;
+    const long faults = static_cast<long>(process_minor_faults()) - before;
     std::free(block);
     return faults;
 }
