@@ -21,10 +21,13 @@ Usage: tests/bench/sim_speed.py [--bin build/release/bin/dm642tb]
        [--baseline-bin OLD_dm642tb] [--set NAME=VALUE ...] [--baseline-set NAME=VALUE ...]
 
 With --baseline-bin, each run of --bin is paired with a run of the baseline binary right
-before it (same size, same repetition), so both meet the same machine state; it prints both
+beside it (same size, same repetition), so both meet the same machine state; it prints both
 tables and, per size, the median over the pairs of new/baseline simulation CPU time. On
 these VMs, which drift between a fast and a slow state, that paired ratio is the comparison
-to quote, not the difference of two medians. --set and --baseline-set pass parameter
+to quote, not the difference of two medians. The second run of a pair tends to be slower
+(docs/performance.md, "Ninth session"), so the order alternates: the baseline goes first in
+even repetitions and second in odd ones, and the ratio is also printed for each order; a
+gain that is real holds in both. --set and --baseline-set pass parameter
 assignments to the runs of --bin and of the baseline: the same binary at two settings, e.g.
 `--baseline-bin B --bin B --set run.fidelity=field`, is compared the same way.
 """
@@ -142,13 +145,19 @@ def main():
             # Interleave the sizes so a change in machine load hits all of them alike.
             for rep in range(args.reps):
                 for n in counts:
-                    if args.baseline_bin:
+                    def run_baseline():
                         row = run_once(args.baseline_bin, scenarios[n], n,
                                        os.path.join(tmp, f"base_{n}_{rep}"), args.baseline_set)
                         baseline.setdefault(n, []).append(row)
+
+                    baseline_first = rep % 2 == 0
+                    if args.baseline_bin and baseline_first:
+                        run_baseline()
                     row = run_once(args.bin, scenarios[n], n, os.path.join(tmp, f"{n}_{rep}"),
                                    args.set)
                     results.setdefault(n, []).append(row)
+                    if args.baseline_bin and not baseline_first:
+                        run_baseline()
                 print(f"sim_speed: repetition {rep + 1} of {args.reps} done", file=sys.stderr)
     finally:
         for path in tmp_paths:
@@ -170,12 +179,19 @@ def main():
         print_table(args.baseline_bin, args.scenario, args.reps, counts, baseline)
         print()
         for n in counts:
-            ratios = [new["cpu_s"] / old["cpu_s"] for new, old in zip(results[n], baseline[n])
-                      if new.get("cpu_s") and old.get("cpu_s")]
-            if ratios:
-                print(f"{n} frames: simulation CPU new / baseline, median of {len(ratios)} "
-                      f"pairs {statistics.median(ratios):.3f} (pairs {min(ratios):.3f} .. "
-                      f"{max(ratios):.3f})")
+            pairs = [(rep, new["cpu_s"] / old["cpu_s"])
+                     for rep, (new, old) in enumerate(zip(results[n], baseline[n]))
+                     if new.get("cpu_s") and old.get("cpu_s")]
+            ratios = [r for _, r in pairs]
+            if not ratios:
+                continue
+            print(f"{n} frames: simulation CPU new / baseline, median of {len(ratios)} "
+                  f"pairs {statistics.median(ratios):.3f} (pairs {min(ratios):.3f} .. "
+                  f"{max(ratios):.3f})")
+            for label, parity in (("baseline first", 0), ("baseline second", 1)):
+                part = [r for rep, r in pairs if rep % 2 == parity]
+                if part:
+                    print(f"  {label}: median of {len(part)} {statistics.median(part):.3f}")
 
 
 if __name__ == "__main__":
