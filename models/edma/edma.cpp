@@ -358,9 +358,9 @@ void Edma::try_submit(unsigned channel) {
     if (!(eer_ & bit) && !(forced_ & bit))
         return;
     const unsigned q = queue_of(param_word(channel * kEdmaEntryBytes / 4));
-    const bool joins_back = config_.merge_requests && !queues_[q].empty() &&
-                            queues_[q].back().channel == channel && !queues_[q].back().started &&
-                            !queues_[q].back().final;
+    // A full queue still takes a TR that will join its tail instead of taking a slot.
+    const bool joins_back =
+        config_.merge_requests && !queues_[q].empty() && open_to_join(queues_[q].back(), channel);
     if (queues_[q].size() >= queue_capacity(q) && !joins_back) {
         ++queue_stats_[q].blocked;  // retried when a TR of this queue finishes
         return;
@@ -545,10 +545,10 @@ void Edma::submit_qdma() {
 
 bool Edma::merge_into(Request& back, const Request& r) {
     const bool mergeable =
-        !back.started && !back.final && !back.qdma && !r.qdma && back.channel == r.channel &&
-        back.lines == 1 && r.lines == 1 && back.esize == r.esize && back.src.start == r.src.start &&
-        back.src.elem_step == 0 && r.src.elem_step == 0 && back.dst.elem_step == back.esize &&
-        r.dst.elem_step == r.esize && r.dst.start == back.dst.start + back.elements * back.esize;
+        open_to_join(back, r.channel) && !back.qdma && !r.qdma && back.lines == 1 && r.lines == 1 &&
+        back.esize == r.esize && back.src.start == r.src.start && back.src.elem_step == 0 &&
+        r.src.elem_step == 0 && back.dst.elem_step == back.esize && r.dst.elem_step == r.esize &&
+        r.dst.start == back.dst.start + back.elements * back.esize;
     if (!mergeable)
         return false;
     back.elements += r.elements;

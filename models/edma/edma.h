@@ -263,6 +263,11 @@ private:
     void push_request(Request r);
     // run.fidelity=field: joins r to `back` when it continues it (EdmaConfig::merge_requests).
     static bool merge_into(Request& back, const Request& r);
+    // The first condition of merge_into: `back` is a channel TR not yet started that more of
+    // the same channel may still join.
+    static bool open_to_join(const Request& back, unsigned channel) {
+        return !back.started && !back.final && back.channel == channel;
+    }
     unsigned queue_of(uint32_t opt_word) const;
 
     void mirror();
