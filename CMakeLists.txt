@@ -23,6 +23,7 @@ set(DM642_TB_COLD_COMPILE_OPTIONS "" CACHE STRING
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 include(Dm642Warnings)
+include(Dm642Linker)
 include(Dm642Dependencies)
 
 if(DM642_BUILD_TESTS)

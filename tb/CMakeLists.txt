@@ -1,10 +1,19 @@
 # The testbench: firmware, scenario loader, checkers, reports and the dm642tb CLI.
 # Subcommands live in tb/cli/cmd_<name>.cpp (registered in tb/cli/commands.cpp); main.cpp only
 # dispatches. Everything except main.cpp is the dm642_tb library, so tests can link it.
+
+# The scenario loader on its own as well, so the fuzz replay tests link it without the rest of
+# the testbench (and without compiling it a second time).
+file(GLOB DM642_TB_SCENARIO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenario/*.cpp)
+add_library(dm642_tb_scenario STATIC ${DM642_TB_SCENARIO_SOURCES})
+target_include_directories(dm642_tb_scenario PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(dm642_tb_scenario PUBLIC dm642_model_core dm642_model_tvp5150
+                                               dm642_model_emif dm642_kernels)
+dm642_target(dm642_tb_scenario)
+
 file(GLOB DM642_TB_SOURCES CONFIGURE_DEPENDS
     ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/firmware/*.cpp
-    ${CMAKE_CURRENT_SOURCE_DIR}/scenario/*.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/check/*.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/run/*.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/report/*.cpp
@@ -13,7 +22,8 @@ file(GLOB DM642_TB_SOURCES CONFIGURE_DEPENDS
 list(REMOVE_ITEM DM642_TB_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
 add_library(dm642_tb STATIC ${DM642_TB_SOURCES})
 target_include_directories(dm642_tb PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(dm642_tb PUBLIC dm642_models dm642_kernels dm642_cli11 fmt::fmt)
+target_link_libraries(dm642_tb PUBLIC dm642_tb_scenario dm642_models dm642_kernels dm642_cli11
+                                      fmt::fmt)
 dm642_target(dm642_tb)
 
 # Set-up and reporting code (the CLI, scenario loading, compare, sweeps, the reports and the
@@ -22,7 +32,8 @@ dm642_target(dm642_tb)
 # (DM642_TB_COLD_COMPILE_OPTIONS): at -O1 it took about a quarter of that build (377 of
 # 1 529 CPU-s), for no run time that matters.
 if(DM642_TB_COLD_COMPILE_OPTIONS)
-    set(dm642_tb_cold_sources ${DM642_TB_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
+    set(dm642_tb_cold_sources ${DM642_TB_SOURCES} ${DM642_TB_SCENARIO_SOURCES}
+                              ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
     list(FILTER dm642_tb_cold_sources INCLUDE REGEX
          "/tb/(cli|scenario|compare|sweep)/|/tb/run/(report|figures|checks)\\.cpp$")
     set_source_files_properties(${dm642_tb_cold_sources} PROPERTIES

@@ -5,6 +5,8 @@ set -euo pipefail
 
 packages=(
     build-essential cmake ninja-build pkg-config
+    # lld: links ~4x faster than GNU ld (cmake/Dm642Linker.cmake)
+    lld
     libsystemc-dev libopencv-dev libgtest-dev libgmock-dev libbenchmark-dev
     libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
     gnuplot-nox clang-14 libclang-rt-14-dev clang-format

@@ -10,14 +10,10 @@ set(DM642_FUZZ_SOURCES
     bt656 ${PROJECT_SOURCE_DIR}/tests/unit/video/fuzz_bt656.cpp)
 set(DM642_FUZZ_LIBS_calibration_yaml dm642_kernels)
 set(DM642_FUZZ_LIBS_middlebury_calib dm642_kernels)
-# The loader's own source rather than all of dm642_tb, so a fuzz build compiles only what the
-# parsers use.
-add_library(dm642_fuzz_scenario_loader STATIC ${PROJECT_SOURCE_DIR}/tb/scenario/scenario.cpp)
-target_link_libraries(dm642_fuzz_scenario_loader PUBLIC dm642_model_core dm642_model_tvp5150
-                                                        dm642_model_emif dm642_kernels)
-dm642_target(dm642_fuzz_scenario_loader)
-set(DM642_FUZZ_LIBS_scenario dm642_fuzz_scenario_loader)
-set(DM642_FUZZ_LIBS_traffic_csv dm642_fuzz_scenario_loader)
+# The scenario loader's library rather than all of dm642_tb, so a fuzz build compiles only
+# what the parsers use.
+set(DM642_FUZZ_LIBS_scenario dm642_tb_scenario)
+set(DM642_FUZZ_LIBS_traffic_csv dm642_tb_scenario)
 set(DM642_FUZZ_LIBS_bt656 dm642_bt656)
 
 list(LENGTH DM642_FUZZ_SOURCES n)
