@@ -1,6 +1,6 @@
 // What the host process has used so far: CPU time, page faults, resident memory. One place
-// for the readers that report.json `host` (tb/run), the allocator tests and the benches share;
-// none of it is simulated state, so none of it may reach a result that must be reproducible.
+// for the readers that report.json `host` (tb/run) and the allocator test share; none of it
+// is simulated state, so none of it may reach a result that must be reproducible.
 #pragma once
 
 #include <cstdint>
