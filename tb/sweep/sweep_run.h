@@ -19,10 +19,11 @@ struct SweepOptions {
     std::string out_dir;
     std::string run_binary;  // the dm642tb to run points with; empty = this process's binary
     // With run_binary empty: runs one point's command line (argv[0] the binary, argv[argc]
-    // null) in a child forked from the sweep without exec, and returns its exit code. Such a child
-    // skips the process start (dynamic linking of ~146 libraries, their initialisers: ~0.15 s,
-    // docs/ performance.md "Sweep throughput"). Unset, or the sweep not single-threaded at the fork
-    // (a thread would be missing in the child), the point process is exec'ed.
+    // null) in a child forked from the sweep without exec, and returns its exit code. Such a
+    // child skips the process start (dynamic linking of ~146 libraries, their initialisers:
+    // ~0.15 s, docs/performance.md "Sweep throughput"). Unset, or the sweep not
+    // single-threaded at the fork (a thread would be missing in the child), the point process
+    // is exec'ed.
     std::function<int(int argc, char** argv)> run_forked;
 };
 
