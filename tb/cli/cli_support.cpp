@@ -1,4 +1,4 @@
-#include "tb/cli/cli_support.h"
+#include "tb/cli/exit_codes.h"
 
 #include <iostream>
 

@@ -1,4 +1,5 @@
-// What every subcommand shares: the exit codes of DESIGN.md 5.1 and the registration list.
+// What every subcommand's registration shares: the exit codes (exit_codes.h) and the
+// registration list.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -7,15 +8,9 @@
 #include <string>
 #include <vector>
 
-namespace dm642::cli {
+#include "tb/cli/exit_codes.h"
 
-enum ExitCode : int {
-    kExitPass = 0,  // ran, every check passed
-    kExitCheckFailed =
-        1,              // ran, a check failed (budget, overrun, drop, race, accuracy, regression)
-    kExitBadInput = 2,  // usage, file, format or value error
-    kExitInternalError = 3,  // a bug of ours
-};
+namespace dm642::cli {
 
 // A subcommand adds itself to the app and returns the function that runs it.
 struct Command {
@@ -23,7 +18,7 @@ struct Command {
     std::function<int()> run;
 };
 
-// One line on stderr, "dm642tb: <message>".
-void print_error(const std::string& message);
+// Every subcommand, in --help order (tb/cli/commands.cpp).
+std::vector<Command> add_all_commands(CLI::App& app);
 
 }  // namespace dm642::cli

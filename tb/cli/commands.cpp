@@ -1,4 +1,4 @@
-#include "tb/cli/commands.h"
+#include "tb/cli/cli_support.h"
 
 namespace dm642::cli {
 

@@ -1,12 +1,10 @@
-// Each subcommand lives in its own cmd_<name>.cpp and provides one add_<name>_command().
+// The entry point of dm642tb's command line, free of CLI11. Each subcommand lives in its own
+// cmd_<name>.cpp and provides one add_<name>_command() (cli_support.h).
 #pragma once
 
-#include "tb/cli/cli_support.h"
+#include "tb/cli/exit_codes.h"
 
 namespace dm642::cli {
-
-// The list main.cpp registers, in --help order.
-std::vector<Command> add_all_commands(CLI::App& app);
 
 // The whole command line of dm642tb (argv[0] the program name): parses, runs the subcommand,
 // and returns the exit code, an error printed as one line (tb/cli/dispatch.cpp).

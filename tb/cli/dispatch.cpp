@@ -6,6 +6,7 @@
 
 #include "kernels/errors.h"
 #include "kernels/yaml_reader.h"
+#include "tb/cli/cli_support.h"
 #include "tb/cli/commands.h"
 
 namespace dm642::cli {

@@ -2,4 +2,4 @@
 # results.csv / summary.md / sensitivity from synthetic point records, how points are launched.
 dm642_add_gtest(sweep_test_design SOURCES test_sweep_design.cpp LIBS dm642_tb)
 dm642_add_gtest(sweep_test_results SOURCES test_sweep_results.cpp LIBS dm642_tb)
-dm642_add_gtest(sweep_test_launch SOURCES test_sweep_launch.cpp LIBS dm642_tb)
+dm642_add_gtest(sweep_test_launch SOURCES test_sweep_launch.cpp LIBS dm642_tb_cli)
