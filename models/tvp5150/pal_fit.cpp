@@ -6,7 +6,33 @@
 #include <cmath>
 #include <stdexcept>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace dm642 {
+
+namespace {
+
+// out[i] = (in[2i] + in[2i+1] + 1) / 2: 4:4:4 chroma to 4:2:2. SSE2's rounding average is that
+// formula exactly, 16 outputs per step (the scalar loop was a fifth of the cameras' start-up).
+void average_pairs(const uint8_t* in, uint8_t* out, int n_out) {
+    int i = 0;
+#if defined(__SSE2__)
+    const __m128i low_bytes = _mm_set1_epi16(0x00FF);
+    for (; i + 16 <= n_out; i += 16) {
+        const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(in + 2 * i));
+        const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(in + 2 * i + 16));
+        const __m128i avg_a = _mm_avg_epu16(_mm_and_si128(a, low_bytes), _mm_srli_epi16(a, 8));
+        const __m128i avg_b = _mm_avg_epu16(_mm_and_si128(b, low_bytes), _mm_srli_epi16(b, 8));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(out + i), _mm_packus_epi16(avg_a, avg_b));
+    }
+#endif
+    for (; i < n_out; ++i)
+        out[i] = static_cast<uint8_t>((in[2 * i] + in[2 * i + 1] + 1) / 2);
+}
+
+}  // namespace
 
 cv::Point2d PalFit::to_pal(cv::Point2d source) const {
     // Pixel centres: source centre (x + 0.5) lands at PAL centre (X + 0.5).
@@ -82,14 +108,8 @@ bt656::Frame422 fit_to_pal(const cv::Mat& image, PalFit* fit_out) {
         resize(cr_src).copyTo(cr_full(roi));
         const int half = bt656::kActivePixels / 2;
         for (int r = 0; r < bt656::kActiveLines; ++r) {
-            const uint8_t* cbr = cb_full.ptr<uint8_t>(r);
-            const uint8_t* crr = cr_full.ptr<uint8_t>(r);
-            for (int i = 0; i < half; ++i) {
-                frame.cb[r * half + i] =
-                    static_cast<uint8_t>((cbr[2 * i] + cbr[2 * i + 1] + 1) / 2);
-                frame.cr[r * half + i] =
-                    static_cast<uint8_t>((crr[2 * i] + crr[2 * i + 1] + 1) / 2);
-            }
+            average_pairs(cb_full.ptr<uint8_t>(r), &frame.cb[r * half], half);
+            average_pairs(cr_full.ptr<uint8_t>(r), &frame.cr[r * half], half);
         }
     }
     return frame;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "models/tvp5150/pal_fit.h"
 
@@ -19,6 +20,28 @@ TEST(PalFit, FullSizeImageIsIdentity) {
     }
     for (uint8_t v : f.cb)
         ASSERT_EQ(v, 128);
+}
+
+// 4:2:2 chroma is the rounded mean of each horizontal pair of 4:4:4 samples, (a + b + 1) / 2,
+// at every position of the line: random colours, so the vector steps and the scalar tail of
+// a 360-sample chroma line are both checked against the formula.
+TEST(PalFit, ChromaIsTheRoundedMeanOfEachPixelPair) {
+    cv::Mat img(576, 720, CV_8UC3);
+    cv::randu(img, 0, 256);
+    const dm642::bt656::Frame422 f = dm642::fit_to_pal(img);
+    cv::Mat ycrcb;
+    cv::cvtColor(img, ycrcb, cv::COLOR_BGR2YCrCb);
+    int mismatches = 0;
+    for (int r = 0; r < 576; ++r) {
+        const cv::Vec3b* row = ycrcb.ptr<cv::Vec3b>(r);
+        for (int i = 0; i < 360; ++i) {
+            const int cr = (row[2 * i][1] + row[2 * i + 1][1] + 1) / 2;
+            const int cb = (row[2 * i][2] + row[2 * i + 1][2] + 1) / 2;
+            mismatches += f.cr[r * 360 + i] != cr;
+            mismatches += f.cb[r * 360 + i] != cb;
+        }
+    }
+    EXPECT_EQ(mismatches, 0);
 }
 
 TEST(PalFit, TsukubaIsScaledToFitAndPaddedBlack) {
