@@ -236,15 +236,28 @@ void VideoPort::reschedule() {
             }
         }
     }
-    update_event_.cancel();
-    if (!best)
+    if (!best) {
+        update_event_.cancel();
+        armed_ps_ = kNotArmed;
         return;
+    }
     const sc_core::sc_time when = pixel_clock_.time_of_cycle(std::max(*best, now_cycle_));
     const sc_core::sc_time now = sc_core::sc_time_stamp();
+    // Most FIFO reads leave the wake-up where it was. Re-arming it then (cancel + notify) cost
+    // ~300 host instructions per read and left a dead entry in SystemC's timed queue each
+    // time, which every later queue operation paid for. Keeping the armed notification wakes
+    // update() at the same time; only its order among other processes due at that very
+    // picosecond may differ, which SystemC leaves unspecified (docs/performance.md, eleventh
+    // session: of the shipped traces only starved's per-kernel stall split moved, by <0.06%).
+    if (when > now && when.value() == armed_ps_)
+        return;
+    update_event_.cancel();
+    armed_ps_ = when > now ? when.value() : kNotArmed;
     update_event_.notify(when > now ? when - now : sc_core::SC_ZERO_TIME);
 }
 
 void VideoPort::update() {
+    armed_ps_ = kNotArmed;
     advance(pixel_clock_.cycle_at(sc_core::sc_time_stamp()));
     reschedule();
 }

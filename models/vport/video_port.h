@@ -246,6 +246,9 @@ private:
     ClockDomain pixel_clock_{"vp_byte_clock", 27'000'000};
     std::array<Fifo, 3> fifos_;
     sc_core::sc_event update_event_;
+    // The absolute time (ps) of update_event_'s pending timed notification, kNotArmed if none.
+    static constexpr uint64_t kNotArmed = ~uint64_t{0};
+    uint64_t armed_ps_ = kNotArmed;
     uint64_t now_cycle_ = 0;  // processed up to this byte clock
     // Field state machine.
     bool in_field_ = false;
