@@ -366,26 +366,37 @@ uint64_t RangingFirmware::issue_line_fills(TaskContext& ctx, uint64_t count,
         run_lines = 0;
     };
     // The cursor walks the pair's lines, camera 0's then camera 1's, and wraps; split once
-    // here and stepped below (the divisions per fill showed in the profile).
+    // here and stepped below (the divisions per fill showed in the profile). The lines of
+    // one camera's field are adjacent, so the walk goes a segment (up to the field's end) at
+    // a time rather than a line at a time (820 000 fills in 25 default frames).
     const uint64_t first = fill_cursor_ % (kCameras * lines_per_field);
     uint64_t camera = first / lines_per_field;
     uint64_t line = first % lines_per_field;
     fill_cursor_ += count;
-    for (uint64_t i = 0; i < count; ++i) {
+    for (uint64_t remaining = count; remaining > 0;) {
+        const uint64_t lines = std::min(remaining, lines_per_field - line);
         const uint64_t address = window.base[camera] + line * kLineFillBytes;
-        if (++line == lines_per_field) {
+        if (lines_merge && address % kLineFillBytes == 0) {
+            // One read, joined to the previous segment's if it ends where this one starts.
+            if (run_lines == 0 || address != run_address + run_lines * kLineFillBytes) {
+                flush();
+                run_address = address;
+            }
+            run_lines += lines;
+        } else {
+            flush();
+            for (uint64_t k = 0; k < lines; ++k) {  // each line its own read
+                run_address = address + k * kLineFillBytes;
+                run_lines = 1;
+                flush();
+            }
+        }
+        remaining -= lines;
+        line += lines;
+        if (line == lines_per_field) {
             line = 0;
             camera = camera + 1 == kCameras ? 0 : camera + 1;
         }
-        const bool extends =
-            lines_merge && run_lines > 0 && address == run_address + run_lines * kLineFillBytes;
-        if (!extends) {
-            flush();
-            run_address = address;
-        }
-        ++run_lines;
-        if (!lines_merge || run_address % kLineFillBytes != 0)
-            flush();
     }
     flush();
     const ClockDomain& cpu = board_.cpu_clock();
