@@ -35,20 +35,8 @@ uint64_t ClockDomain::cycle_at_wide(uint64_t ps) const {
     return static_cast<uint64_t>(cycles);
 }
 
-sc_core::sc_time ClockDomain::time_of_cycle(uint64_t cycles) const {
-    return from_ps(ps_of_cycle(cycles));
-}
-
-sc_core::sc_time ClockDomain::delay_for(const sc_core::sc_time& now, uint64_t cycles) const {
-    return time_of_cycle(next_cycle_at_or_after(now) + cycles) - now;
-}
-
 uint64_t to_ps(const sc_core::sc_time& t) {
     return t.value();
-}
-
-sc_core::sc_time from_ps(uint64_t ps) {
-    return sc_core::sc_time::from_value(ps);
 }
 
 void check_time_resolution() {

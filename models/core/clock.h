@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <string>
+#include <type_traits>
 
 namespace dm642 {
 
@@ -19,7 +20,7 @@ public:
     uint64_t frequency_hz() const { return frequency_hz_; }
 
     // Time (from t = 0) at which cycle number `cycles` begins: ceil(cycles * 1e12 / f) ps.
-    sc_core::sc_time time_of_cycle(uint64_t cycles) const;
+    sc_core::sc_time time_of_cycle(uint64_t cycles) const;  // inline below
     // Index of the cycle that is running at time t (floor).
     uint64_t cycle_at(const sc_core::sc_time& t) const {
         const uint64_t ps = t.value();  // the platform runs at 1 ps resolution
@@ -40,7 +41,9 @@ public:
     }
     // Delay from `now` until `cycles` full cycles after the next cycle boundary at or after now.
     // Models use this to wait for "N cycles from here" without drift.
-    sc_core::sc_time delay_for(const sc_core::sc_time& now, uint64_t cycles) const;
+    sc_core::sc_time delay_for(const sc_core::sc_time& now, uint64_t cycles) const {
+        return time_of_cycle(next_cycle_at_or_after(now) + cycles) - now;
+    }
     // Duration of `cycles` cycles measured from t = 0 (same as time_of_cycle).
     sc_core::sc_time duration(uint64_t cycles) const { return time_of_cycle(cycles); }
 
@@ -72,7 +75,26 @@ private:
 // Picoseconds in an sc_time; the platform runs at the default 1 ps resolution (checked at
 // elaboration by check_time_resolution()).
 uint64_t to_ps(const sc_core::sc_time& t);
-sc_core::sc_time from_ps(uint64_t ps);
+
+// The sc_time of `ps` picoseconds, the value sc_time::from_value(ps) gives, without the call
+// into libsystemc: from_value is out of line, and the models convert cycles to sc_time about
+// 1.3 M times in 25 default frames (2.5% of the run's instructions were the call and its
+// wrapper). sc_time is a standard-layout class whose only member is its value, so the object
+// and that member are pointer-interconvertible ([basic.compound]) and the value is written
+// through a pointer to it.
+inline sc_core::sc_time from_ps(uint64_t ps) {
+    using Value = sc_core::sc_time::value_type;
+    static_assert(
+        std::is_standard_layout_v<sc_core::sc_time> && sizeof(sc_core::sc_time) == sizeof(Value),
+        "sc_time is no longer one value_type: use sc_time::from_value");
+    sc_core::sc_time t;
+    *reinterpret_cast<Value*>(&t) = ps;
+    return t;
+}
+
+inline sc_core::sc_time ClockDomain::time_of_cycle(uint64_t cycles) const {
+    return from_ps(ps_of_cycle(cycles));
+}
 // Throws std::logic_error unless the kernel's time resolution is 1 ps.
 void check_time_resolution();
 

@@ -79,3 +79,14 @@ TEST(ClockDomain, SixtyFourBitPathAgreesWithTheExactFormula) {
         }
     }
 }
+
+// from_ps writes the value into an sc_time itself instead of calling sc_time::from_value: the
+// two must agree everywhere, up to the largest value an sc_time holds.
+TEST(Clock, FromPsIsFromValue) {
+    for (const uint64_t ps :
+         {uint64_t{0}, uint64_t{1}, uint64_t{1667}, uint64_t{37'037}, uint64_t{1'666'666'667},
+          uint64_t{1} << 40, (uint64_t{1} << 63) + 5, ~uint64_t{0}}) {
+        EXPECT_EQ(dm642::from_ps(ps), sc_core::sc_time::from_value(ps)) << ps;
+        EXPECT_EQ(dm642::to_ps(dm642::from_ps(ps)), ps) << ps;
+    }
+}
