@@ -606,7 +606,7 @@ void Edma::tc_thread() {
         sc_time end = burst_start + delay;
         end += clock().delay_for(end, config_.burst_overhead_cycles);
         wait(end - burst_start);
-        queue_stats_[q].busy += sc_time_stamp() - burst_start;
+        queue_stats_[q].busy += end - burst_start;  // the wait ended at `end`
         ++queue_stats_[q].bursts;
         ++channel_stats_[r->channel].bursts;
         if (r->error || r->line >= r->lines) {
