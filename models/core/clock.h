@@ -78,9 +78,9 @@ uint64_t to_ps(const sc_core::sc_time& t);
 
 // The sc_time of `ps` picoseconds, the value sc_time::from_value(ps) gives, without the call
 // into libsystemc: from_value is out of line, and the models convert cycles to sc_time about
-// 1.3 M times in 25 default frames (2.5% of the run's instructions were the call and its
-// wrapper). sc_time is a standard-layout class whose only member is its value, so the object
-// and that member are pointer-interconvertible ([basic.compound]) and the value is written
+// 1.3 M times in 25 default frames (2.6% of the run's instructions were the call and
+// time_of_cycle's own). sc_time is a standard-layout class whose only member is its value, so the
+// object and that member are pointer-interconvertible ([basic.compound]) and the value is written
 // through a pointer to it.
 inline sc_core::sc_time from_ps(uint64_t ps) {
     using Value = sc_core::sc_time::value_type;
@@ -95,6 +95,7 @@ inline sc_core::sc_time from_ps(uint64_t ps) {
 inline sc_core::sc_time ClockDomain::time_of_cycle(uint64_t cycles) const {
     return from_ps(ps_of_cycle(cycles));
 }
+
 // Throws std::logic_error unless the kernel's time resolution is 1 ps.
 void check_time_resolution();
 
