@@ -49,7 +49,9 @@ Board::Board(sc_core::sc_module_name name, const Config& config, const Options& 
 
     emif_ = std::make_unique<Emif>("emif", EmifConfig::from(config));
     l2_ = std::make_unique<L2Controller>("l2", L2Config::from(config));
-    edma_ = std::make_unique<Edma>("edma", edma_clock_, EdmaConfig::from_config(config));
+    EdmaConfig edma_config = EdmaConfig::from_config(config);
+    edma_config.run_ahead = options.edma_run_ahead;
+    edma_ = std::make_unique<Edma>("edma", edma_clock_, edma_config);
     intc_ = std::make_unique<InterruptSelector>("intc", peripheral_clock_);
     for (unsigned i = 0; i < kTimers; ++i)
         timer_[i] = std::make_unique<Timer>(("timer" + std::to_string(i)).c_str(), cpu_clock_);
@@ -131,6 +133,17 @@ Board::Board(sc_core::sc_module_name name, const Config& config, const Options& 
     if (sdram_bytes > address_region(RegionId::kSdramCe0).size)
         throw std::invalid_argument("board: sdram.size_mb exceeds the 256 MiB CE0 space");
     map(RegionId::kSdramCe0, sdram_bytes, emif_->data);
+    // The EDMA's run-ahead: the memories and the FIFO windows take a burst at its annotated
+    // time (the ports wake themselves for what a read changes); register windows do not.
+    if (sram > 0)
+        edma_->allow_run_ahead(address_region(RegionId::kL2Sram).base, sram);
+    for (unsigned i = 0; i < kVideoPorts; ++i) {
+        edma_->allow_run_ahead(
+            address_region(static_cast<RegionId>(static_cast<unsigned>(RegionId::kVp0Fifo) + i))
+                .base,
+            vp::kFifoWindowBytes);
+    }
+    edma_->allow_run_ahead(address_region(RegionId::kSdramCe0).base, sdram_bytes);
 
     wire_events();
     transport_id_ = new MasterIdExtension;

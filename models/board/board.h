@@ -82,6 +82,9 @@ public:
         // Faults injected on the board (fault_injector.h); the video-input monitor runs
         // with or without them.
         std::vector<BoardFault> faults;
+        // EdmaConfig::run_ahead (a simulation speed-up with identical results; tests turn it
+        // off to compare).
+        bool edma_run_ahead = true;
     };
 
     // A bus master port for tests and loaders: transactions enter the Bus like the EDMA's.

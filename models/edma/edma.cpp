@@ -571,6 +571,26 @@ void Edma::push_request(Request r) {
 // Transfer controller
 
 void Edma::tc_thread() {
+    // The TC's own clock is `kernel + ahead`: `kernel` is sc_time_stamp() (read again only
+    // after a wait), `ahead` the time run ahead of it and not yet waited for
+    // (EdmaConfig::run_ahead). Nothing else runs while ahead is non-zero.
+    sc_time kernel = sc_time_stamp();
+    sc_time ahead = sc_core::SC_ZERO_TIME;
+    auto wait_until = [&](const sc_time& until) {
+        wait(until - kernel);
+        kernel = sc_time_stamp();
+        ahead = sc_core::SC_ZERO_TIME;
+    };
+    // Lets the TC's clock reach `until`: kept when that is strictly before anything else is
+    // due (so no other process can see the difference), waited for otherwise.
+    auto spend_until = [&](const sc_time& until) {
+        if (config_.run_ahead &&
+            until < std::min(kernel + sc_core::sc_time_to_pending_activity(), run_ahead_until_)) {
+            ahead = until - kernel;
+            return;
+        }
+        wait_until(until);
+    };
     for (;;) {
         Request* r = nullptr;
         unsigned q = 0;
@@ -583,33 +603,44 @@ void Edma::tc_thread() {
             }
         }
         if (r == nullptr) {
+            if (ahead != sc_core::SC_ZERO_TIME)  // not reached: nothing can empty the queue
+                wait_until(kernel + ahead);
             wait(work_event_);
+            kernel = sc_time_stamp();
             continue;
         }
         if (!r->started) {
             // TR set-up in the TC; arbitration runs again afterwards, so a more urgent TR
             // that arrived meanwhile goes first.
-            wait(clock().delay_for(sc_time_stamp(), config_.tr_latency_cycles));
-            r->started = true;
+            const sc_time local = kernel + ahead;
+            spend_until(local + clock().delay_for(local, config_.tr_latency_cycles));
+            r->started = true;  // from here nothing joins the TR (open_to_join)
+            r->run_ahead = may_run_ahead(*r);
             continue;
         }
+        if (!r->run_ahead && ahead != sc_core::SC_ZERO_TIME)
+            wait_until(kernel + ahead);  // a register window sees the burst at the kernel's time
+        const sc_time burst_start = kernel + ahead;
         if (r->bursts == 0) {
             // The first read is issued now (a more urgent TR may have run after the set-up).
-            r->start_time = sc_time_stamp();
+            r->start_time = burst_start;
             queue_stats_[q].max_wait =
                 std::max(queue_stats_[q].max_wait, r->start_time - r->submit_time);
         }
         ++r->bursts;
-        sc_time delay = sc_core::SC_ZERO_TIME;
-        const sc_time burst_start = sc_time_stamp();
-        run_burst(*r, delay);
-        sc_time end = burst_start + delay;
+        sc_time delay = ahead;
+        run_burst(*r, plan_burst(*r), delay);
+        sc_time end = kernel + delay;
         end += clock().delay_for(end, config_.burst_overhead_cycles);
-        wait(end - burst_start);
-        queue_stats_[q].busy += end - burst_start;  // the wait ended at `end`
+        const bool done = r->error || r->line >= r->lines;
+        if (done)
+            wait_until(end);  // finish() posts the completion, observers read the time: at `end`
+        else
+            spend_until(end);
+        queue_stats_[q].busy += end - burst_start;
         ++queue_stats_[q].bursts;
         ++channel_stats_[r->channel].bursts;
-        if (r->error || r->line >= r->lines) {
+        if (done) {
             finish(*r, q);
             queues_[q].pop_front();
             retry_pending();
@@ -618,7 +649,7 @@ void Edma::tc_thread() {
     }
 }
 
-void Edma::run_burst(Request& r, sc_time& delay) {
+Edma::Burst Edma::plan_burst(const Request& r) const {
     const uint32_t es = r.esize;
     const uint32_t remaining = r.elements - r.element;
     uint32_t k =
@@ -627,23 +658,61 @@ void Edma::run_burst(Request& r, sc_time& delay) {
     if (!streams_contiguously(r.src.elem_step, es) || !streams_contiguously(r.dst.elem_step, es)) {
         k = 1;  // scattered elements (index mode): one element per transaction
     }
-    const uint32_t bytes = k * es;
-    if (read_buf_.size() < bytes) {
-        read_buf_.resize(bytes);
-        write_buf_.resize(bytes);
-    }
-
-    // Start address of the k-element run on one side, and where element j sits in the buffer.
+    // Start address of the k-element run on one side.
     auto run_address = [&](const Side& side) {
         const uint32_t first =
             advance(side.start, static_cast<int64_t>(r.line) * side.line_step +
                                     static_cast<int64_t>(r.element) * side.elem_step);
         return side.elem_step < 0 ? advance(first, side.elem_step * (k - 1)) : first;
     };
+    Burst b;
+    b.k = k;
+    b.bytes = k * es;
+    b.src = run_address(r.src);
+    b.dst = run_address(r.dst);
+    return b;
+}
+
+bool Edma::may_run_ahead(const Request& r) const {
+    // Addresses are linear in the line and element counters, so each side's extremes are at
+    // the corners; a fixed-address side (a FIFO window) moves its bytes through one address.
+    auto inside = [this, &r](const Side& side) {
+        const int64_t last_line = std::max<int64_t>(0, int64_t{r.lines} - 1);
+        const int64_t last_element = std::max<int64_t>(0, int64_t{r.elements} - 1);
+        int64_t lo = side.start;
+        int64_t hi = side.start;
+        for (const int64_t l : {int64_t{0}, last_line}) {
+            for (const int64_t j : {int64_t{0}, last_element}) {
+                const int64_t a = int64_t{side.start} + l * side.line_step + j * side.elem_step;
+                lo = std::min(lo, a);
+                hi = std::max(hi, a);
+            }
+        }
+        hi += side.elem_step == 0 ? 1 : r.esize;  // exclusive
+        if (lo < 0 || hi > (int64_t{1} << 32))
+            return false;  // wraps around the address space
+        for (const Window& w : run_ahead_windows_) {
+            if (static_cast<uint64_t>(lo) >= w.base &&
+                static_cast<uint64_t>(hi) <= w.base + w.bytes)
+                return true;
+        }
+        return false;
+    };
+    return inside(r.src) && inside(r.dst);
+}
+
+void Edma::run_burst(Request& r, const Burst& b, sc_time& delay) {
+    const uint32_t es = r.esize;
+    const uint32_t k = b.k;
+    const uint32_t bytes = b.bytes;
+    if (read_buf_.size() < bytes) {
+        read_buf_.resize(bytes);
+        write_buf_.resize(bytes);
+    }
     auto prepare = [&](tlm::tlm_generic_payload& tx, MasterIdExtension* ext, const Side& side,
-                       tlm::tlm_command cmd, uint8_t* buf) {
+                       uint32_t address, tlm::tlm_command cmd, uint8_t* buf) {
         tx.set_command(cmd);
-        tx.set_address(run_address(side));
+        tx.set_address(address);
         tx.set_data_ptr(buf);
         tx.set_data_length(bytes);
         // A fixed address (FIFO window) is a TLM streaming burst of element-size beats.
@@ -657,7 +726,7 @@ void Edma::run_burst(Request& r, sc_time& delay) {
         ext->channel = static_cast<uint16_t>(r.channel);
     };
 
-    prepare(read_tx_, read_ext_, r.src, tlm::TLM_READ_COMMAND, read_buf_.data());
+    prepare(read_tx_, read_ext_, r.src, b.src, tlm::TLM_READ_COMMAND, read_buf_.data());
     out->b_transport(read_tx_, delay);
     if (!read_tx_.is_response_ok()) {
         r.error = true;
@@ -672,7 +741,7 @@ void Edma::run_burst(Request& r, sc_time& delay) {
         }
         written = write_buf_.data();
     }
-    prepare(write_tx_, write_ext_, r.dst, tlm::TLM_WRITE_COMMAND, written);
+    prepare(write_tx_, write_ext_, r.dst, b.dst, tlm::TLM_WRITE_COMMAND, written);
     out->b_transport(write_tx_, delay);
     if (!write_tx_.is_response_ok()) {
         r.error = true;

@@ -58,6 +58,12 @@ struct EdmaConfig {
     // and the TC moves a whole TR in one read and one write. The video port then raises a
     // field's sync events together, and each field goes out as one transfer.
     bool merge_requests = false;
+    // Bursts whose end comes strictly before any other process has something to do are not
+    // waited for one by one (the run-ahead, as the firmware's line-fill slices): the TC keeps
+    // the time and issues the next burst with it as the TLM delay, so every target sees the
+    // same instants and state as after a wait. A simulation speed-up, not a DM642 property;
+    // false waits per burst (tests compare the two).
+    bool run_ahead = true;
 
     // Reads cpu.clock_mhz, edma.clock_divider, edma.burst_bytes, edma.tr_latency_cycles,
     // edma.burst_overhead_cycles, edma.enabled, run.fidelity.
@@ -193,6 +199,18 @@ public:
     bool enabled() const { return enabled_; }
 
     const EdmaConfig& config() const { return config_; }
+
+    // Run-ahead (EdmaConfig::run_ahead) only into windows whose targets take an access at its
+    // annotated time and raise no event from it (memories, the EMIF, the video ports' FIFO
+    // windows, which wake themselves); the board names them. A burst touching anything else
+    // is issued at the simulation time it stands for.
+    void allow_run_ahead(uint64_t base, uint64_t bytes) {
+        run_ahead_windows_.push_back({base, bytes});
+    }
+    // SystemC does not show the end of an sc_start as pending activity: the caller says where
+    // it is, so a run that stops there has moved exactly the bytes of one that waited.
+    void limit_run_ahead(const sc_core::sc_time& until) { run_ahead_until_ = until; }
+
     // index 0..63, or kQdmaChannel
     const EdmaChannelStats& channel_stats(unsigned channel) const;
     const EdmaQueueStats& queue_stats(unsigned queue) const;
@@ -237,7 +255,8 @@ private:
         uint32_t lines = 0;
         Side src, dst;
         sc_core::sc_time event_time, submit_time, start_time;
-        bool started = false;  // TC set-up done
+        bool started = false;    // TC set-up done
+        bool run_ahead = false;  // its bursts may be run ahead (may_run_ahead, at set-up)
         uint64_t bursts = 0;
         uint32_t line = 0, element = 0;  // progress cursor
         uint64_t bytes = 0;
@@ -248,8 +267,23 @@ private:
         Register lo, hi;
     };
 
+    // The next burst of a TR: k elements, `bytes` long, from `src` to `dst` (lowest addresses).
+    struct Burst {
+        uint32_t k = 0;
+        uint32_t bytes = 0;
+        uint32_t src = 0;
+        uint32_t dst = 0;
+    };
+    struct Window {
+        uint64_t base = 0;
+        uint64_t bytes = 0;
+    };
+
     void tc_thread();
-    void run_burst(Request& r, sc_core::sc_time& delay);
+    Burst plan_burst(const Request& r) const;
+    // Every address of both sides lies in windows of allow_run_ahead().
+    bool may_run_ahead(const Request& r) const;
+    void run_burst(Request& r, const Burst& b, sc_core::sc_time& delay);
     void finish(Request& r, unsigned queue);
     void post_completion(unsigned code);
 
@@ -290,6 +324,8 @@ private:
 
     std::array<std::deque<Request>, kEdmaQueues> queues_;
     sc_core::sc_event work_event_;
+    std::vector<Window> run_ahead_windows_;
+    sc_core::sc_time run_ahead_until_ = sc_core::sc_max_time();
     std::vector<uint8_t> read_buf_, write_buf_;
     tlm::tlm_generic_payload read_tx_, write_tx_;
     MasterIdExtension* read_ext_;

@@ -218,11 +218,13 @@ int run_scenario(const RunOptions& options) {
     const double sim_ms =
         kFramePeriodMs * static_cast<double>(frames) + max_phase_ms + kTailMarginMs;
     const InterruptGuard interrupt_guard;
-    // The firmware's line-fill run-ahead (docs/firmware.md) must not pass the end of an
-    // sc_start, which SystemC does not show it: a run that stops mid-kernel (interrupted, or
-    // a task still busy at the end) then counts the EMIF traffic of a run that waited.
-    auto simulate = [&firmware](const sc_core::sc_time& duration) {
+    // The firmware's line-fill run-ahead (docs/firmware.md) and the EDMA's burst run-ahead
+    // (docs/models/edma.md) must not pass the end of an sc_start, which SystemC does not show
+    // them: a run that stops mid-kernel or mid-transfer (interrupted, or a task still busy at
+    // the end) then counts the EMIF traffic of a run that waited.
+    auto simulate = [&firmware, &board](const sc_core::sc_time& duration) {
         firmware.limit_run_ahead(sc_core::sc_time_stamp() + duration);
+        board.edma().limit_run_ahead(sc_core::sc_time_stamp() + duration);
         sc_core::sc_start(duration);
     };
     for (double done_ms = 0; done_ms < sim_ms && InterruptGuard::signal_number() == 0;

@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -498,6 +499,121 @@ TEST(Firmware, RunAheadStopsWhereTheCallersSimulationStops) {
     EXPECT_EQ(limited, waiting);
     // Without the limit some stops come after fills issued beyond them, which is what the
     // limit is for (if SystemC ever showed an sc_start's end as pending, this would be 0).
+    EXPECT_GT(differing_stops(unlimited), 0);
+}
+
+// The EDMA's run-ahead (EdmaConfig::run_ahead) keeps only burst waits in which nothing else
+// would have happened, so every result, race, EMIF, EDMA and video-port count, and every FIFO
+// level sample with its time, is the same with it on and off, with fewer delta cycles. The
+// urgent background reads of the test above and the kernels' line fills compete with the
+// capture bursts at the EMIF, so a burst issued at another instant would show.
+TEST(Firmware, RunningBurstsAheadChangesNothingButTheNumberOfWaits) {
+    auto run = [](bool edma_run_ahead) {
+        return run_in_child([edma_run_ahead] {
+            Board::Options options;
+            for (int i = 0; i < 800; ++i) {
+                options.traffic.push_back({sc_core::sc_time(400.0 * i, sc_core::SC_US), 2048, true,
+                                           static_cast<uint64_t>(0x01000000 + (i % 64) * 2048)});
+            }
+            options.traffic_priority = 0;
+            options.edma_run_ahead = edma_run_ahead;
+            Bench b(4, 3, false, options);
+            std::ostringstream fills;
+            for (unsigned p = 0; p < 2; ++p) {
+                b.board->vport(p).add_fill_observer([&fills, p](VpFifo f, const sc_core::sc_time& t,
+                                                                uint32_t level) {
+                    fills << p << static_cast<int>(f) << ' ' << t.value() << ' ' << level << '\n';
+                });
+            }
+            b.run(4);
+            std::ostringstream o;
+            o << serialize(b.results) << "races " << b.fw->buffer_races().size();
+            for (const MasterKind m :
+                 {MasterKind::kL2Cache, MasterKind::kEdma, MasterKind::kTraffic}) {
+                const EmifMasterStats& st = b.board->emif().stats(m);
+                o << " | " << st.bursts << ' ' << st.bytes_read << ' ' << st.bytes_written << ' '
+                  << st.busy_cycles << ' ' << st.latency_sum_cycles << ' ' << st.latency_max_cycles;
+            }
+            o << '\n' << b.board->edma().stats_json().dump() << '\n';
+            for (unsigned p = 0; p < 2; ++p) {
+                const VideoPort::Stats& v = b.board->vport(p).stats();
+                o << "vp" << p << ' ' << v.events[0] << ' ' << v.events[1] << ' ' << v.events[2]
+                  << ' ' << v.underflow_bytes << ' ' << v.fields_captured << '\n';
+            }
+            const std::string samples = fills.str();
+            o << "fill samples " << std::count(samples.begin(), samples.end(), '\n') << '\n'
+              << samples << "deltas " << sc_core::sc_delta_count() << '\n';
+            return o.str();
+        });
+    };
+    const std::string ahead = run(true), waiting = run(false);
+    const auto cut = [](const std::string& s) { return s.substr(0, s.rfind("deltas ")); };
+    const auto deltas = [](const std::string& s) {
+        return std::stoull(s.substr(s.rfind("deltas ") + 7));
+    };
+    const auto head = [](const std::string& s) { return s.substr(0, s.find("fill samples")); };
+    std::printf("%s%s", head(ahead).c_str(), ahead.substr(ahead.rfind("deltas ")).c_str());
+    std::printf("[ waiting  ] %s", waiting.substr(waiting.rfind("deltas ")).c_str());
+    ASSERT_NE(ahead.find("gaussian:"), std::string::npos);
+    ASSERT_NE(ahead.find("\"bursts\""), std::string::npos);
+    EXPECT_EQ(head(ahead), head(waiting));
+    // The fill samples are too long to print: the first line that differs.
+    const std::string a = cut(ahead), w = cut(waiting);
+    const size_t at = std::mismatch(a.begin(), a.end(), w.begin(), w.end()).first - a.begin();
+    const size_t line = a.rfind('\n', at) == std::string::npos ? 0 : a.rfind('\n', at) + 1;
+    EXPECT_TRUE(a == w) << "first difference: " << a.substr(line, 60) << " vs "
+                        << w.substr(line, 60);
+    EXPECT_LT(deltas(ahead), deltas(waiting) * 9 / 10);
+}
+
+// As for the line fills: a simulation that stops in the middle of a transfer must have moved
+// the same bytes with the EDMA's run-ahead as without it, which needs the caller to say where
+// its sc_start ends (Edma::limit_run_ahead). Stops every 40 ns through 0.2 ms of capture
+// (both cameras' lines), recording the EDMA's EMIF bytes and the SDRAM's busy cycles.
+TEST(Firmware, BurstRunAheadStopsWhereTheCallersSimulationStops) {
+    constexpr int kStops = 5000;
+    constexpr double kStepNs = 40;
+    auto run = [](bool edma_run_ahead, bool limit) {
+        return run_in_child([edma_run_ahead, limit] {
+            Board::Options options;
+            options.edma_run_ahead = edma_run_ahead;
+            Bench b(2, 3, false, options);
+            std::ostringstream o;
+            const sc_core::sc_time first(25.0, sc_core::SC_MS);
+            b.fw->limit_run_ahead(first);
+            if (limit)
+                b.board->edma().limit_run_ahead(first);
+            sc_core::sc_start(first);
+            for (int step = 0; step < kStops; ++step) {
+                const sc_core::sc_time d(kStepNs, sc_core::SC_NS);
+                b.fw->limit_run_ahead(sc_core::sc_time_stamp() + d);
+                if (limit)
+                    b.board->edma().limit_run_ahead(sc_core::sc_time_stamp() + d);
+                sc_core::sc_start(d);
+                o << b.board->emif().stats(MasterKind::kEdma).bytes_written << ' '
+                  << b.board->emif().sdram().stats().busy_cycles << '\n';
+            }
+            return o.str();
+        });
+    };
+    const std::string waiting = run(false, false);
+    const std::string limited = run(true, true);
+    const std::string unlimited = run(true, false);
+    auto differing_stops = [&waiting](const std::string& other) {
+        std::istringstream a(waiting), b(other);
+        int n = 0;
+        for (std::string x, y; std::getline(a, x) && std::getline(b, y);)
+            n += x != y;
+        return n;
+    };
+    std::printf(
+        "[ stop     ] stops where the EDMA's EMIF bytes differ from waiting: limited %d, "
+        "unlimited %d of %d; bytes from %s to %s\n",
+        differing_stops(limited), differing_stops(unlimited), kStops,
+        waiting.substr(0, waiting.find(' ')).c_str(),
+        waiting.substr(waiting.rfind('\n', waiting.size() - 2) + 1).c_str());
+    ASSERT_NE(waiting, "child failed");
+    EXPECT_EQ(limited, waiting);
     EXPECT_GT(differing_stops(unlimited), 0);
 }
 
