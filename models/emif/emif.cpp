@@ -207,17 +207,18 @@ BurstCompletion Emif::serve(const BurstRequest& request, uint64_t arrival_cycle)
             storage_.write(request.offset, request.data, request.bytes);
         }
     }
-    account(request.master, request.is_read, request.bytes, arrival_cycle, c.sdram);
+    account(request.master, request.is_read, request.bytes, arrival_cycle, c.start_cycle,
+            c.end_cycle);
     return c;
 }
 
 void Emif::account(MasterKind master, bool is_read, uint32_t bytes, uint64_t arrival_cycle,
-                   const SdramBurst& burst) {
+                   uint64_t start_cycle, uint64_t end_cycle) {
     EmifMasterStats& s = stats_[static_cast<size_t>(master)];
     ++s.bursts;
     (is_read ? s.bytes_read : s.bytes_written) += bytes;
-    s.busy_cycles += burst.end_cycle - burst.start_cycle;
-    const uint64_t latency = burst.end_cycle - arrival_cycle;
+    s.busy_cycles += end_cycle - start_cycle;
+    const uint64_t latency = end_cycle - arrival_cycle;
     s.latency_sum_cycles += latency;
     s.latency_max_cycles = std::max(s.latency_max_cycles, latency);
 }
@@ -311,8 +312,8 @@ void Emif::transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay) {
     uint64_t cycle = arrival;
     while (pos < stop) {
         const auto bytes = static_cast<uint32_t>(chunk_end - pos);
-        const SdramBurst burst = sdram_.access(cycle, pos, bytes, is_read);
-        account(master, is_read, bytes, cycle, burst);
+        const SdramSpan burst = sdram_.time_burst(cycle, pos, bytes, is_read);
+        account(master, is_read, bytes, cycle, burst.start_cycle, burst.end_cycle);
         cycle = burst.end_cycle;
         pos = chunk_end;
         chunk_end = std::min(stop, pos + config_.burst_bytes);

@@ -185,22 +185,6 @@ SdramBurst Sdram::access(uint64_t earliest_cycle, uint64_t offset, uint64_t byte
     }
     SdramBurst b;
     uint64_t start = std::max(earliest_cycle, busy_until_);
-    // The common case, in a straight line: power-of-two geometry, no refresh due, the burst
-    // inside one row (every EDMA burst and line fill at the defaults; 10^6 calls per
-    // traces/default run). Same arithmetic as the general loop below.
-    if (shifts_only_ && next_refresh_cycle_ > start &&
-        (offset >> row_shift_) == ((offset + bytes - 1) >> row_shift_)) {
-        b.start_cycle = start;
-        // decode() with the shifts known: calling it here cost 8% more in this function.
-        const uint64_t word = offset >> bus_shift_;
-        const uint64_t above = word >> geometry_.col_bits;
-        const auto bank = static_cast<uint32_t>(above & (geometry_.banks - 1));
-        const auto row = static_cast<uint32_t>((above >> bank_shift_) &
-                                               ((uint64_t{1} << geometry_.row_bits) - 1));
-        const uint64_t beats = ((offset + bytes - 1) >> bus_shift_) - word + 1;
-        b.data_cycles = beats;
-        return finish(b, activate(bank, row, b) + (is_read ? timing_.cas_latency : 0) + beats);
-    }
     const uint64_t refreshes_before = stats_.refreshes;
     // refresh_until() changes nothing before the next refresh is due (the common case).
     if (next_refresh_cycle_ <= start)
@@ -224,6 +208,42 @@ SdramBurst Sdram::access(uint64_t earliest_cycle, uint64_t offset, uint64_t byte
         pos = seg_end;
     }
     return finish(b, cycles);
+}
+
+SdramSpan Sdram::time_burst(uint64_t earliest_cycle, uint64_t offset, uint64_t bytes,
+                            bool is_read) {
+    const uint64_t start = std::max(earliest_cycle, busy_until_);
+    // The common case in a straight line, with the arithmetic of access()'s loop for one row
+    // segment (SdramTimeBurst.IsAccessWithoutTheRecord compares the two call by call).
+    if (shifts_only_ && next_refresh_cycle_ > start && bytes != 0 &&
+        offset < geometry_.size_bytes && bytes <= geometry_.size_bytes - offset &&
+        (offset >> row_shift_) == ((offset + bytes - 1) >> row_shift_)) {
+        const uint64_t word = offset >> bus_shift_;
+        const uint64_t above = word >> geometry_.col_bits;
+        const auto bank = static_cast<uint32_t>(above & (geometry_.banks - 1));
+        const auto row = static_cast<uint32_t>((above >> bank_shift_) &
+                                               ((uint64_t{1} << geometry_.row_bits) - 1));
+        const uint64_t beats = ((offset + bytes - 1) >> bus_shift_) - word + 1;
+        uint32_t& open = open_row_[bank];
+        uint64_t cycles = beats + (is_read ? timing_.cas_latency : 0);
+        if (open == row + 1) {
+            ++stats_.row_hits;
+        } else if (open == 0) {
+            ++stats_.row_idle;
+            cycles += timing_.trcd;
+        } else {
+            ++stats_.row_conflicts;
+            cycles += timing_.trp + timing_.trcd;
+        }
+        open = row + 1;
+        ++stats_.bursts;
+        stats_.data_cycles += beats;
+        stats_.busy_cycles += cycles;
+        busy_until_ = start + cycles;
+        return {start, busy_until_};
+    }
+    const SdramBurst b = access(earliest_cycle, offset, bytes, is_read);
+    return {b.start_cycle, b.end_cycle};
 }
 
 uint64_t Sdram::activation_cycles(uint32_t open, uint32_t row) const {

@@ -58,6 +58,12 @@ struct SdramBurst {
     uint64_t data_cycles = 0;    // bus beats
 };
 
+// When a burst held the data bus: what the EMIF's TLM path needs of an SdramBurst.
+struct SdramSpan {
+    uint64_t start_cycle = 0;
+    uint64_t end_cycle = 0;
+};
+
 struct SdramStats {
     uint64_t bursts = 0;
     uint64_t row_hits = 0;
@@ -96,6 +102,11 @@ public:
     // open rows and the bus timeline. bytes must be > 0 and offset + bytes <= size.
     SdramBurst access(uint64_t earliest_cycle, uint64_t offset, uint64_t bytes, bool is_read);
 
+    // access() for a caller that needs only the span (the EMIF's TLM path: every EDMA burst
+    // and line fill, ~10^6 calls per traces/default run): the same state changes, without
+    // building the per-burst record on the common path (a burst inside one row, no refresh
+    // due, power-of-two geometry).
+    SdramSpan time_burst(uint64_t earliest_cycle, uint64_t offset, uint64_t bytes, bool is_read);
     // What access() would cost from `start_cycle` with the current bank state, ignoring
     // refresh and the timeline (for the cost model and tests); no state change.
     uint64_t burst_cycles(uint64_t offset, uint64_t bytes, bool is_read) const;

@@ -178,6 +178,60 @@ TEST(Sdram, DisabledRefreshNeverStalls) {
     EXPECT_EQ(s.stats().refreshes, 0u);
 }
 
+// time_burst() is access() without the per-burst record: the same span and the same state
+// after every call, through row hits, idle banks, conflicts, row-crossing bursts and
+// refreshes, on the shift path and the division path.
+TEST(SdramTimeBurst, IsAccessWithoutTheRecord) {
+    SdramGeometry odd;
+    odd.banks = 3;
+    odd.bus_bytes = 6;
+    for (const SdramGeometry& g : {SdramGeometry{}, odd}) {
+        SdramTiming t;
+        t.refresh_period_cycles = 700;  // a refresh every few dozen bursts
+        Sdram with_record(g, t), span_only(g, t);
+        uint64_t lcg = 12345, cycle = 0;
+        auto next = [&lcg] {
+            lcg = lcg * 6364136223846793005ull + 1442695040888963407ull;
+            return lcg >> 33;
+        };
+        uint64_t hits = 0, conflicts = 0, refreshes = 0;
+        for (int i = 0; i < 20000; ++i) {
+            // Mostly nearby addresses (row hits), sometimes far ones (conflicts, other banks).
+            const uint64_t offset = next() % 8 == 0 ? next() % (g.size_bytes - 4096)
+                                                    : (next() % 64) * 64 + (next() % 4) * 2048;
+            const uint64_t bytes = 1 + next() % 256;
+            const bool is_read = next() % 2 == 0;
+            cycle += next() % 40;
+            const SdramBurst b = with_record.access(cycle, offset, bytes, is_read);
+            const SdramSpan s = span_only.time_burst(cycle, offset, bytes, is_read);
+            ASSERT_EQ(s.start_cycle, b.start_cycle) << i;
+            ASSERT_EQ(s.end_cycle, b.end_cycle) << i;
+            ASSERT_EQ(span_only.busy_until(), with_record.busy_until()) << i;
+            ASSERT_EQ(span_only.next_refresh_cycle(), with_record.next_refresh_cycle()) << i;
+            const SdramStats& x = with_record.stats();
+            const SdramStats& y = span_only.stats();
+            ASSERT_EQ(y.bursts, x.bursts) << i;
+            ASSERT_EQ(y.row_hits, x.row_hits) << i;
+            ASSERT_EQ(y.row_idle, x.row_idle) << i;
+            ASSERT_EQ(y.row_conflicts, x.row_conflicts) << i;
+            ASSERT_EQ(y.refreshes, x.refreshes) << i;
+            ASSERT_EQ(y.refresh_cycles, x.refresh_cycles) << i;
+            ASSERT_EQ(y.data_cycles, x.data_cycles) << i;
+            ASSERT_EQ(y.busy_cycles, x.busy_cycles) << i;
+            hits = x.row_hits;
+            conflicts = x.row_conflicts;
+            refreshes = x.refreshes;
+        }
+        // The sequence reached every case it is meant to compare.
+        EXPECT_GT(hits, 1000u);
+        EXPECT_GT(conflicts, 1000u);
+        EXPECT_GT(refreshes, 100u);
+    }
+    Sdram s = make_sdram();
+    EXPECT_THROW(s.time_burst(0, s.geometry().size_bytes - 4, 8, true), std::out_of_range);
+    EXPECT_THROW(s.time_burst(0, 0, 0, true), std::out_of_range);
+}
+
 TEST(Sdram, OutOfRangeBurstThrows) {
     Sdram s = make_sdram();
     EXPECT_THROW(s.access(0, (32u << 20) - 4, 8, true), std::out_of_range);
