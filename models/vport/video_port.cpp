@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cstring>
+#include <stdexcept>
+#include <string>
 
 #include "models/core/params.h"
 #include "models/tvp5150/bt656.h"
@@ -65,6 +67,7 @@ VideoPort::Settings VideoPort::Settings::from_config(const Config& config, unsig
 }
 
 void VideoPort::configure_fifos() {
+    candidates_stale_ = true;
     const uint32_t fifo_bytes = settings_.fifo_bytes;
     fifos_[idx(VpFifo::kY)].capacity = fifo_bytes / 2;
     fifos_[idx(VpFifo::kCb)].capacity = fifo_bytes / 4;
@@ -111,6 +114,7 @@ void VideoPort::program_capture(const Config& config) {
 }
 
 void VideoPort::reset_channel() {
+    candidates_stale_ = true;
     for (Fifo& f : fifos_) {
         f.data.clear();
         f.pending.clear();
@@ -170,6 +174,7 @@ void VideoPort::advance_fifo(Fifo& fifo, uint64_t cycle) {
         if (k > acc) {
             // Assumption (hardware behaviour not found): bytes that find the FIFO full are
             // discarded; capture continues with the next byte that fits.
+            candidates_stale_ = true;  // dropped bytes move what the candidates point at
             fifo.pending.pop(k - acc);
             fifo.dropped += k - acc;
             if (!fifo.first_overrun_cycle)
@@ -211,37 +216,80 @@ void VideoPort::raise_events() {
     }
 }
 
-void VideoPort::reschedule() {
-    if (settings_.field_level)
-        return;  // events are raised per field (raise_field_events), nothing is timed
-    std::optional<uint64_t> best;
+uint64_t VideoPort::wake_candidate(const Fifo& f, bool covr_pending) const {
+    uint64_t best = kNoCandidate;
     auto consider = [&best](std::optional<uint64_t> c) {
-        if (c && (!best || *c < *best))
-            best = c;
+        if (c && *c < best)
+            best = *c;
     };
-    const bool covr_pending = (vpis.value() & vp::kCovra) != 0;
-    for (const Fifo& f : fifos_) {
-        const uint64_t space = f.capacity - f.data.size();
-        // Wake at the first byte that will not fit, to raise COVRA on time. While COVRA is
-        // still set, later drops change no state that is visible before the next read or
-        // line, and are counted then (waking per dropped byte would cost an event per byte).
-        if (!covr_pending)
-            consider(arrival_of_pending(f, space));
-        if (f.threshold != 0 && !f.awaiting_service) {
-            const uint64_t target = (f.events_issued + 1) * f.threshold;
-            if (f.accepted >= target) {
-                consider(now_cycle_);
-            } else if (target - f.accepted <= space) {  // else only a read can complete it
-                consider(arrival_of_pending(f, target - f.accepted - 1));
-            }
+    const uint64_t space = f.capacity - f.data.size();
+    // Wake at the first byte that will not fit, to raise COVRA on time. While COVRA is still
+    // set, later drops change no state that is visible before the next read or line, and are
+    // counted then (waking per dropped byte would cost an event per byte).
+    if (!covr_pending)
+        consider(arrival_of_pending(f, space));
+    if (f.threshold != 0 && !f.awaiting_service) {
+        const uint64_t target = (f.events_issued + 1) * f.threshold;
+        if (f.accepted >= target) {
+            consider(now_cycle_);
+        } else if (target - f.accepted <= space) {  // else only a read can complete it
+            consider(arrival_of_pending(f, target - f.accepted - 1));
         }
     }
-    if (!best) {
+    return best;
+}
+
+void VideoPort::reschedule() {
+    reschedule(sc_core::sc_time_stamp());
+}
+
+void VideoPort::reschedule(const sc_core::sc_time& earliest) {
+    if (settings_.field_level)
+        return;  // events are raised per field (raise_field_events), nothing is timed
+    const bool covr_pending = (vpis.value() & vp::kCovra) != 0;
+    for (unsigned i = 0; i < 3; ++i)
+        wake_candidates_[i] = wake_candidate(fifos_[i], covr_pending);
+    candidates_stale_ = false;
+    candidates_covr_ = covr_pending;
+    arm_wake_up(earliest);
+}
+
+void VideoPort::reschedule_after_read(unsigned fifo, const sc_core::sc_time& read_time) {
+    if (settings_.field_level)
+        return;
+    const bool covr_pending = (vpis.value() & vp::kCovra) != 0;
+    if (candidates_stale_ || covr_pending != candidates_covr_) {
+        reschedule(read_time);
+        return;
+    }
+    wake_candidates_[fifo] = wake_candidate(fifos_[fifo], covr_pending);
+    if (settings_.check_wake_cache) {
+        // A candidate at or before now arms now either way (arm_wake_up clamps to now).
+        auto effective = [this](uint64_t c) {
+            return c == kNoCandidate ? c : std::max(c, now_cycle_);
+        };
+        for (unsigned i = 0; i < 3; ++i) {
+            if (effective(wake_candidates_[i]) !=
+                effective(wake_candidate(fifos_[i], covr_pending)))
+                throw std::logic_error(std::string(name()) + ": stale wake-up candidate of FIFO " +
+                                       std::to_string(i));
+        }
+    }
+    arm_wake_up(read_time);
+}
+
+void VideoPort::arm_wake_up(const sc_core::sc_time& earliest) {
+    const uint64_t best = std::min({wake_candidates_[0], wake_candidates_[1], wake_candidates_[2]});
+    if (best == kNoCandidate) {
         update_event_.cancel();
         armed_ps_ = kNotArmed;
         return;
     }
-    const sc_core::sc_time when = pixel_clock_.time_of_cycle(std::max(*best, now_cycle_));
+    // Never before `earliest`: a reader that runs ahead of the kernel (the EDMA) may find an
+    // event due at its own time, which lies after the kernel's; the cycle's start would be
+    // earlier still. A reader at the kernel's time gets a delta notification, as before.
+    const sc_core::sc_time when =
+        std::max(pixel_clock_.time_of_cycle(std::max(best, now_cycle_)), earliest);
     const sc_core::sc_time now = sc_core::sc_time_stamp();
     // Most FIFO reads leave the wake-up where it was. Re-arming it then (cancel + notify) cost
     // ~300 host instructions per read and left a dead entry in SystemC's timed queue each
@@ -548,7 +596,7 @@ void VideoPort::fifo_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& d
     for (const FillObserver& observer : fill_observers_)
         observer(which, t, static_cast<uint32_t>(f.data.size()));
     tx.set_response_status(tlm::TLM_OK_RESPONSE);
-    reschedule();
+    reschedule_after_read(static_cast<unsigned>(offset / 8), t);
 }
 
 unsigned int VideoPort::fifo_transport_dbg(tlm::tlm_generic_payload& tx) {

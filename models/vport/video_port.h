@@ -109,6 +109,9 @@ public:
         // and a field's threshold events are all raised when the field completes (the EDMA
         // joins them into one transfer). No FIFO level over time, so no overrun either.
         bool field_level = false;
+        // Tests: after a FIFO read, also compute every FIFO's wake-up candidate afresh and
+        // throw std::logic_error if the cached ones would arm another time (reschedule).
+        bool check_wake_cache = false;
         // Reads vp.fifo_bytes and run.fidelity.
         static Settings from_config(const Config& config, unsigned port);
     };
@@ -228,7 +231,20 @@ private:
     void advance(uint64_t cycle, bool raise = true);
     void advance_fifo(Fifo& fifo, uint64_t cycle);
     void raise_events();
+    // Arms update_event_ for the earliest cycle at which a FIFO crosses its threshold or
+    // drops a byte. reschedule() works out every FIFO's candidate; after a read of one FIFO
+    // reschedule_after_read() works out only that one's: the others' are absolute cycles
+    // that arrivals do not move (the byte that will not fit, or that completes a block, is
+    // the same byte whatever has arrived before it), so they stay valid until a FIFO drops
+    // bytes, COVRA changes or the FIFOs are reset or reconfigured (candidates_stale_).
+    // `earliest`: the time of the access that changed the FIFOs (the kernel's time, or a
+    // decoupled reader's); the wake-up is not armed before it.
     void reschedule();
+    void reschedule(const sc_core::sc_time& earliest);
+    void reschedule_after_read(unsigned fifo, const sc_core::sc_time& read_time);
+    // The FIFO's earliest wake-up cycle, kNoCandidate if it needs none.
+    uint64_t wake_candidate(const Fifo& f, bool covr_pending) const;
+    void arm_wake_up(const sc_core::sc_time& earliest);
     std::optional<uint64_t> arrival_of_pending(const Fifo& fifo, uint64_t index) const;
     uint64_t pending_arrived_by(const Fifo& fifo, uint64_t cycle) const;
     void set_status(uint32_t bits);
@@ -249,7 +265,11 @@ private:
     // The absolute time (ps) of update_event_'s pending timed notification, kNotArmed if none.
     static constexpr uint64_t kNotArmed = ~uint64_t{0};
     uint64_t armed_ps_ = kNotArmed;
-    uint64_t now_cycle_ = 0;  // processed up to this byte clock
+    static constexpr uint64_t kNoCandidate = ~uint64_t{0};
+    std::array<uint64_t, 3> wake_candidates_{kNoCandidate, kNoCandidate, kNoCandidate};
+    bool candidates_stale_ = true;
+    bool candidates_covr_ = false;  // COVRA when the candidates were worked out
+    uint64_t now_cycle_ = 0;        // processed up to this byte clock
     // Field state machine.
     bool in_field_ = false;
     bool field2_ = false;

@@ -81,7 +81,8 @@ void capture_three_frames(const std::string& fidelity) {
     const ClockDomain sdram_clock("sdram", 133'000'000);
     Bus bus("bus");
     Edma edma("edma", edma_clock, ecfg);
-    const VideoPort::Settings vp_settings = VideoPort::Settings::from_config(cfg, 0);
+    VideoPort::Settings vp_settings = VideoPort::Settings::from_config(cfg, 0);
+    vp_settings.check_wake_cache = true;  // every read also checks the cached wake-ups
     ASSERT_EQ(vp_settings.field_level, field_level);
     VideoPort vp0("vp0", bus_clock, vp_settings);
     vp0.program_capture(cfg);

@@ -38,8 +38,9 @@ TEST(VportOverrunBench, FirstOverrunWhenFifoFullAtPixelRate) {
                 m.at<uint8_t>(r, c) = static_cast<uint8_t>(r + c);
         return m;
     });
-    VideoPort port("vp0", bus,
-                   VideoPort::Settings{0, static_cast<uint32_t>(cfg.get_int("vp.fifo_bytes"))});
+    VideoPort::Settings settings{0, static_cast<uint32_t>(cfg.get_int("vp.fifo_bytes"))};
+    settings.check_wake_cache = true;  // every read also checks the cached wake-ups
+    VideoPort port("vp0", bus, settings);
     port.program_capture(cfg);
     camera.bind(port);
     test::EdmaStandIn edma("edma", port, sc_core::sc_time(1, sc_core::SC_US), false);

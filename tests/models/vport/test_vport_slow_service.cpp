@@ -24,7 +24,9 @@ TEST(VportSlowServiceBench, PendingBlockEventsFireAtTheFirstReadThenOverrun) {
     timing.frames = 1;
     Tvp5150Camera camera("camera", timing,
                          [](uint64_t) { return cv::Mat(576, 720, CV_8UC1, cv::Scalar(77)); });
-    VideoPort port("vp0", bus, VideoPort::Settings::from_config(cfg, 0));
+    VideoPort::Settings settings = VideoPort::Settings::from_config(cfg, 0);
+    settings.check_wake_cache = true;  // every read also checks the cached wake-ups
+    VideoPort port("vp0", bus, settings);
     port.program_capture(cfg);
     camera.bind(port);
     const sc_core::sc_time latency(70, sc_core::SC_US);

@@ -114,8 +114,10 @@ TEST(VportStereoBench, HundredStereoFramesLandBitExactWithoutOverrun) {
     Tvp5150Camera right("right", right_timing, [](uint64_t slot) {
         return source_frame(slot > kRightDroppedSlot ? slot - 1 : slot, true);
     });
-    VideoPort vp0("vp0", bus, VideoPort::Settings{0, fifo_bytes});
-    VideoPort vp1("vp1", bus, VideoPort::Settings{1, fifo_bytes});
+    VideoPort::Settings s0{0, fifo_bytes}, s1{1, fifo_bytes};
+    s0.check_wake_cache = s1.check_wake_cache = true;  // reads also check the cached wake-ups
+    VideoPort vp0("vp0", bus, s0);
+    VideoPort vp1("vp1", bus, s1);
     vp0.program_capture(cfg);
     vp1.program_capture(cfg);
     left.bind(vp0);
