@@ -155,6 +155,9 @@ Edma::Edma(sc_core::sc_module_name name, const ClockDomain& clock, const EdmaCon
     write_tx_.set_extension(write_ext_);
 
     SC_THREAD(tc_thread);
+    SC_METHOD(prioritize);
+    sensitive << prioritize_event_;
+    dont_initialize();
     mirror();
 }
 
@@ -339,7 +342,19 @@ void Edma::latch_event(unsigned channel, bool forced, bool chained) {
     }
     if (forced)
         forced_ |= bit;
-    try_submit(channel);
+    // Events of one instant are submitted together, lowest channel first (prioritize()), so
+    // the queue order of simultaneous events does not depend on the order in which SystemC
+    // runs their sources.
+    to_prioritize_ |= bit;
+    prioritize_event_.notify(sc_core::SC_ZERO_TIME);
+}
+
+void Edma::prioritize() {
+    const uint64_t latched = to_prioritize_;
+    to_prioritize_ = 0;
+    for (uint64_t pending = latched; pending != 0; pending &= pending - 1)
+        try_submit(static_cast<unsigned>(__builtin_ctzll(pending)));
+    mirror();
 }
 
 unsigned Edma::queue_of(uint32_t opt_word) const {
@@ -378,7 +393,8 @@ void Edma::retry_pending() {
     // Lowest channel first, as a scan of ER would; a submission clears only its own bit and
     // sets none, so walking the bits set at the start is the same scan without the 64 tests
     // (this runs after every TR).
-    for (uint64_t pending = er_; pending != 0; pending &= pending - 1)
+    // Events latched in this instant wait for prioritize(), which sorts them.
+    for (uint64_t pending = er_ & ~to_prioritize_; pending != 0; pending &= pending - 1)
         try_submit(static_cast<unsigned>(__builtin_ctzll(pending)));
 }
 

@@ -216,6 +216,9 @@ public:
     const EdmaQueueStats& queue_stats(unsigned queue) const;
     // TRs queued on `queue`, including the one the TC is serving.
     size_t queue_length(unsigned queue) const;
+    // Channels latched in this instant and not yet submitted (prioritize() runs a delta
+    // after the events of an instant).
+    uint64_t events_awaiting_priority() const { return to_prioritize_; }
     // TR slots of a queue from PQAR (at least 1).
     unsigned queue_capacity(unsigned queue) const;
     uint64_t unknown_events() const { return unknown_events_; }
@@ -288,6 +291,9 @@ private:
     void post_completion(unsigned code);
 
     void latch_event(unsigned channel, bool forced, bool chained);
+    // A delta after the events of an instant: submits them lowest channel first, as the
+    // channel controller prioritizes simultaneous events (docs/models/edma.md).
+    void prioritize();
     void try_submit(unsigned channel);
     void retry_pending();
     // Turns `arrays` sync events of the channel (more than one only from the field level's
@@ -324,6 +330,8 @@ private:
 
     std::array<std::deque<Request>, kEdmaQueues> queues_;
     sc_core::sc_event work_event_;
+    sc_core::sc_event prioritize_event_;
+    uint64_t to_prioritize_ = 0;  // channels latched since prioritize() last ran
     std::vector<Window> run_ahead_windows_;
     sc_core::sc_time run_ahead_until_ = sc_core::sc_max_time();
     std::vector<uint8_t> read_buf_, write_buf_;

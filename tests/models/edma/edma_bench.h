@@ -202,6 +202,10 @@ public:
     // Waits until every queue is empty (polling at 1 us is fine in a test stimulus).
     void drain() {
         for (;;) {
+            if (edma.events_awaiting_priority() != 0) {
+                wait(sc_core::SC_ZERO_TIME);  // submitted a delta after they were latched
+                continue;
+            }
             bool busy = false;
             for (unsigned q = 0; q < kEdmaQueues; ++q)
                 busy |= edma.queue_length(q) != 0;

@@ -266,6 +266,39 @@ TEST(EdmaModel, UrgentIsServedBeforeLowWhenBothArePending) {
     EXPECT_EQ(b.edma.queue_stats(3).bytes, 4096u);
 }
 
+// Events of one instant reach the queue lowest channel first, whatever order their sources
+// ran in (SystemC leaves the order of processes due at the same time open); an event a
+// moment later queues behind them. One bench per process, so one call order per test.
+void expect_lowest_channel_first(bool high_first) {
+    EdmaBench b("bench");
+    b.fill(b.l2, 0, 8192, 1);
+    for (const unsigned ch : {3u, 9u, 12u}) {
+        b.edma.set_param(ch, make_param(opts(2, EdmaElementSize::k32Bit, kInc, kInc, true),
+                                        ch * 0x100, kSdramBase + ch * 0x100, 0, 64));
+    }
+    b.edma.write_eer((1u << 3) | (1u << 9) | (1u << 12));
+    run_bench(b, [&](EdmaBench& b) {
+        b.edma.on_event(high_first ? 9 : 3);
+        b.edma.on_event(high_first ? 3 : 9);
+        wait(sc_time(1, sc_core::SC_NS));  // during the first TR's set-up
+        b.edma.on_event(12);
+        b.drain();
+    });
+    ASSERT_EQ(b.records.size(), 3u);
+    EXPECT_EQ(b.records[0].channel, 3u);
+    EXPECT_EQ(b.records[1].channel, 9u);
+    EXPECT_EQ(b.records[2].channel, 12u);
+    EXPECT_EQ(b.records[0].event_time, b.records[1].event_time);
+}
+
+TEST(EdmaModel, SimultaneousEventsQueueLowestChannelFirstWhenTheHigherCameFirst) {
+    expect_lowest_channel_first(true);
+}
+
+TEST(EdmaModel, SimultaneousEventsQueueLowestChannelFirstWhenTheLowerCameFirst) {
+    expect_lowest_channel_first(false);
+}
+
 TEST(EdmaModel, LongLowTransferDelaysUrgentByAtMostOneBurst) {
     EdmaBench b("bench");
     // Low: 64 KiB (1024 bursts, ~200 us). Urgent: one 64-byte burst, raised mid-burst.

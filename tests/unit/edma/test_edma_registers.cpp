@@ -1,6 +1,10 @@
-// Register map, PaRAM window and channel-controller behaviour without sc_start: accesses go
-// straight to transport(); submissions are observed in the queues and the updated PaRAM.
+// Register map, PaRAM window and channel-controller behaviour: accesses go straight to
+// transport(); submissions are observed in the queues and the updated PaRAM. Events of one
+// instant are submitted a delta later, sorted by channel (Edma::prioritize), so a test lets
+// one delta pass (settle) before it looks at the queues.
 #include <gtest/gtest.h>
+#include <tlm_utils/simple_initiator_socket.h>
+#include <tlm_utils/simple_target_socket.h>
 
 #include <cstring>
 
@@ -47,10 +51,29 @@ EdmaParam frame_param(unsigned pri, uint32_t src, uint32_t dst, uint32_t bytes) 
 
 }  // namespace
 
+// The sockets the EDMA needs bound before a delta can run; nothing is sent through them.
+struct Sockets : sc_core::sc_module {
+    tlm_utils::simple_target_socket<Sockets> target{"target"};
+    tlm_utils::simple_initiator_socket<Sockets> to_regs{"to_regs"}, to_qdma{"to_qdma"};
+    explicit Sockets(sc_core::sc_module_name name) : sc_core::sc_module(name) {
+        target.register_b_transport(this, &Sockets::b_transport);
+    }
+    void b_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time&) {
+        tx.set_response_status(tlm::TLM_OK_RESPONSE);
+    }
+};
+
 class EdmaRegs : public ::testing::Test {
 protected:
     ClockDomain clk{"edma", 300'000'000};
     Edma edma{sc_core::sc_gen_unique_name("edma"), clk};
+    Sockets sockets{sc_core::sc_gen_unique_name("sockets")};
+
+    EdmaRegs() {
+        edma.out.bind(sockets.target);
+        sockets.to_regs.bind(edma.in);
+        sockets.to_qdma.bind(edma.qdma.in);
+    }
 
     tlm::tlm_response_status run(Probe& a) {
         edma.transport(a.tx, a.delay);
@@ -65,6 +88,10 @@ protected:
         Probe a(tlm::TLM_WRITE_COMMAND, offset, 4, value);
         EXPECT_EQ(run(a), tlm::TLM_OK_RESPONSE) << std::hex << offset;
     }
+    // Runs the deltas of this instant (and 1 ps, far less than a TR's set-up): the latched
+    // events are submitted. sc_start(SC_ZERO_TIME) runs one delta, which only makes
+    // prioritize() runnable when the events were latched between two sc_start calls.
+    static void settle() { sc_core::sc_start(sc_core::sc_time(1, sc_core::SC_PS)); }
 };
 
 TEST_F(EdmaRegs, RegistersSitAtTheCslAddresses) {
@@ -156,6 +183,8 @@ TEST_F(EdmaRegs, EventsLatchInErAndASecondOneIsCountedAsMissed) {
     EXPECT_EQ(edma.channel_stats(5).events, 2u);
     EXPECT_EQ(edma.channel_stats(5).missed_events, 1u);
     EXPECT_EQ(edma.queue_length(2), 0u);  // EER bit clear: nothing submitted
+    settle();
+    EXPECT_EQ(edma.queue_length(2), 0u);  // still nothing after the delta
     write(edma_reg::kEerl, 1u << 5);      // enabling services the latched event
     EXPECT_EQ(edma.er(), 0u);
     EXPECT_EQ(edma.queue_length(2), 1u);
@@ -178,6 +207,8 @@ TEST_F(EdmaRegs, HighChannelsUseTheHighHalfRegisters) {
 TEST_F(EdmaRegs, EsrTriggersWithoutEer) {
     edma.set_param(3, frame_param(3, 0x1000, 0x2000, 64));
     write(edma_reg::kEsrl, 1u << 3);
+    EXPECT_EQ(edma.er(), 1u << 3);  // latched in this instant, submitted a delta later
+    settle();
     EXPECT_EQ(edma.queue_length(3), 1u);
     EXPECT_EQ(edma.er(), 0u);
     EXPECT_EQ(read(edma_reg::kEsrl), 0u);
@@ -190,7 +221,8 @@ TEST_F(EdmaRegs, FullQueueDefersSubmissionUntilPqarGrows) {
     edma.write_eer(0x7);
     for (unsigned ch = 0; ch < 3; ++ch)
         edma.on_event(ch);
-    EXPECT_EQ(edma.queue_length(2), 2u);  // PQAR2 = 2
+    settle();
+    EXPECT_EQ(edma.queue_length(2), 2u);  // PQAR2 = 2: channels 0 and 1, lowest first
     EXPECT_EQ(edma.er(), 1u << 2);
     EXPECT_EQ(edma.queue_stats(2).blocked, 1u);
     write(edma_reg::kPqar0 + 8, 3);
@@ -215,21 +247,26 @@ TEST_F(EdmaRegs, ElementSyncAdvancesOneElementAndReloadsAtFrameEnd) {
     edma.write_eer(1u << 7);
 
     edma.on_event(7);
+    settle();
     EXPECT_EQ(edma.param(7).elecnt(), 1u);
     EXPECT_EQ(edma.param(7).frmcnt(), 1u);
     EXPECT_EQ(edma.param(7).src, 0x100Au);
     EXPECT_EQ(edma.param(7).dst, 0x2002u);
     edma.on_event(7);  // end of frame 0: ELECNT from ELERLD, FRMCNT - 1, FRMIDX step
+    settle();
     EXPECT_EQ(edma.param(7).elecnt(), 2u);
     EXPECT_EQ(edma.param(7).frmcnt(), 0u);
     EXPECT_EQ(edma.param(7).src, 0x100Au + 100u);
     EXPECT_EQ(edma.param(7).dst, 0x2004u);
     edma.on_event(7);
+    settle();
     EXPECT_EQ(edma.param(7).src, 0x100Au + 110u);
     edma.on_event(7);  // the final element; no LINK: the entry is exhausted
+    settle();
     EXPECT_EQ(edma.param(7).cnt, 0u);
     EXPECT_EQ(edma.queue_length(1), 4u);
     edma.on_event(7);
+    settle();
     EXPECT_EQ(edma.channel_stats(7).null_events, 1u);
     EXPECT_EQ(edma.queue_length(1), 4u);
 }
@@ -254,10 +291,12 @@ TEST_F(EdmaRegs, ArraySyncStepsByFrmidxAndLinksAtTheEnd) {
     write(edma_reg::kPqar0 + 8, 7);
     edma.write_eer(1u << 16);
     edma.on_event(16);
+    settle();
     EXPECT_EQ(edma.param(16).frmcnt(), 0u);
     EXPECT_EQ(edma.param(16).dst, 0x80000000u + 720u);
     EXPECT_EQ(edma.param(16).src, 0x74000000u);
     edma.on_event(16);
+    settle();
     EXPECT_EQ(edma.param(16), next);  // reloaded from the LINK entry
     EXPECT_EQ(edma.channel_stats(16).link_errors, 0u);
 }
@@ -270,6 +309,7 @@ TEST_F(EdmaRegs, LinkOutsideThePaRamIsCountedAndNotFollowed) {
     p.set_reload(0, 25);  // not the start of an entry
     edma.set_param(4, p);
     edma.write_esr(1u << 4);
+    settle();
     EXPECT_EQ(edma.channel_stats(4).link_errors, 1u);
     EXPECT_EQ(edma.param(4).cnt, 0u);
 }
@@ -280,6 +320,7 @@ TEST_F(EdmaRegs, DisabledEdmaLatchesButSubmitsNothing) {
     edma.set_enabled(false);
     edma.on_event(12);
     edma.on_event(12);
+    settle();
     EXPECT_EQ(edma.queue_length(0), 0u);
     EXPECT_EQ(edma.channel_stats(12).missed_events, 1u);
     edma.set_enabled(true);
