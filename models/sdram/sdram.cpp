@@ -79,6 +79,12 @@ void Sdram::update_shifts() {
     row_shift_ = log2_exact(geometry_.row_bytes());
     bank_shift_ = log2_exact(geometry_.banks);
     shifts_only_ = bus_shift_ >= 0 && row_shift_ >= 0 && bank_shift_ >= 0;
+    if (shifts_only_) {
+        bank_position_ = bus_shift_ + static_cast<int>(geometry_.col_bits);
+        row_position_ = bank_position_ + bank_shift_;
+        bank_mask_ = geometry_.banks - 1;
+        row_mask_ = (uint64_t{1} << geometry_.row_bits) - 1;
+    }
 }
 
 void Sdram::set_timing(const SdramTiming& timing) {
@@ -210,38 +216,8 @@ SdramBurst Sdram::access(uint64_t earliest_cycle, uint64_t offset, uint64_t byte
     return finish(b, cycles);
 }
 
-SdramSpan Sdram::time_burst(uint64_t earliest_cycle, uint64_t offset, uint64_t bytes,
-                            bool is_read) {
-    const uint64_t start = std::max(earliest_cycle, busy_until_);
-    // The common case in a straight line, with the arithmetic of access()'s loop for one row
-    // segment (SdramTimeBurst.IsAccessWithoutTheRecord compares the two call by call).
-    if (shifts_only_ && next_refresh_cycle_ > start && bytes != 0 &&
-        offset < geometry_.size_bytes && bytes <= geometry_.size_bytes - offset &&
-        (offset >> row_shift_) == ((offset + bytes - 1) >> row_shift_)) {
-        const uint64_t word = offset >> bus_shift_;
-        const uint64_t above = word >> geometry_.col_bits;
-        const auto bank = static_cast<uint32_t>(above & (geometry_.banks - 1));
-        const auto row = static_cast<uint32_t>((above >> bank_shift_) &
-                                               ((uint64_t{1} << geometry_.row_bits) - 1));
-        const uint64_t beats = ((offset + bytes - 1) >> bus_shift_) - word + 1;
-        uint32_t& open = open_row_[bank];
-        uint64_t cycles = beats + (is_read ? timing_.cas_latency : 0);
-        if (open == row + 1) {
-            ++stats_.row_hits;
-        } else if (open == 0) {
-            ++stats_.row_idle;
-            cycles += timing_.trcd;
-        } else {
-            ++stats_.row_conflicts;
-            cycles += timing_.trp + timing_.trcd;
-        }
-        open = row + 1;
-        ++stats_.bursts;
-        stats_.data_cycles += beats;
-        stats_.busy_cycles += cycles;
-        busy_until_ = start + cycles;
-        return {start, busy_until_};
-    }
+SdramSpan Sdram::time_burst_general(uint64_t earliest_cycle, uint64_t offset, uint64_t bytes,
+                                    bool is_read) {
     const SdramBurst b = access(earliest_cycle, offset, bytes, is_read);
     return {b.start_cycle, b.end_cycle};
 }

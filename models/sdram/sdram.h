@@ -4,6 +4,7 @@
 // All times are ECLK cycles counted from t = 0 (ClockDomain converts them to sc_time).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -106,7 +107,38 @@ public:
     // and line fill, ~10^6 calls per traces/default run): the same state changes, without
     // building the per-burst record on the common path (a burst inside one row, no refresh
     // due, power-of-two geometry).
-    SdramSpan time_burst(uint64_t earliest_cycle, uint64_t offset, uint64_t bytes, bool is_read);
+    // Inline: the EMIF calls it per chunk, and the call was a fifth of its cost.
+    SdramSpan time_burst(uint64_t earliest_cycle, uint64_t offset, uint64_t bytes, bool is_read) {
+        const uint64_t start = std::max(earliest_cycle, busy_until_);
+        // The common case in a straight line, with the arithmetic of access()'s loop for one
+        // row segment (SdramTimeBurst.IsAccessWithoutTheRecord compares the two call by call).
+        const uint64_t last = offset + bytes - 1;
+        if (!shifts_only_ || next_refresh_cycle_ <= start || bytes == 0 ||
+            offset >= geometry_.size_bytes || bytes > geometry_.size_bytes - offset ||
+            (offset >> row_shift_) != (last >> row_shift_)) {
+            return time_burst_general(earliest_cycle, offset, bytes, is_read);
+        }
+        const auto bank = static_cast<uint32_t>((offset >> bank_position_) & bank_mask_);
+        const auto row = static_cast<uint32_t>((offset >> row_position_) & row_mask_);
+        const uint64_t beats = (last >> bus_shift_) - (offset >> bus_shift_) + 1;
+        uint32_t& open = open_row_[bank];
+        uint64_t cycles = beats + (is_read ? timing_.cas_latency : 0);
+        if (open == row + 1) {
+            ++stats_.row_hits;
+        } else if (open == 0) {
+            ++stats_.row_idle;
+            cycles += timing_.trcd;
+        } else {
+            ++stats_.row_conflicts;
+            cycles += timing_.trp + timing_.trcd;
+        }
+        open = row + 1;
+        ++stats_.bursts;
+        stats_.data_cycles += beats;
+        stats_.busy_cycles += cycles;
+        busy_until_ = start + cycles;
+        return {start, busy_until_};
+    }
     // What access() would cost from `start_cycle` with the current bank state, ignoring
     // refresh and the timeline (for the cost model and tests); no state change.
     uint64_t burst_cycles(uint64_t offset, uint64_t bytes, bool is_read) const;
@@ -114,6 +146,9 @@ public:
     void close_all_rows();
 
 private:
+    // time_burst() off its straight line: access() and the span of its record.
+    SdramSpan time_burst_general(uint64_t earliest_cycle, uint64_t offset, uint64_t bytes,
+                                 bool is_read);
     void refresh_until(uint64_t& start_cycle);
     // Cycles to open `row` in a bank whose open_row_ entry is `open`: 0 on a row hit, tRCD in
     // a precharged bank, tRP + tRCD on a conflict (access() and burst_cycles() agree by this).
@@ -144,7 +179,12 @@ private:
     int bus_shift_ = -1;  // -1: not a power of two
     int row_shift_ = -1;
     int bank_shift_ = -1;
-    bool shifts_only_ = false;  // all three are powers of two: access() has a fast path
+    bool shifts_only_ = false;  // all three are powers of two: time_burst() has a fast path
+    // With shifts_only_: where the bank and row fields start in a byte offset, and their masks.
+    int bank_position_ = 0;
+    int row_position_ = 0;
+    uint64_t bank_mask_ = 0;
+    uint64_t row_mask_ = 0;
 };
 
 }  // namespace dm642
