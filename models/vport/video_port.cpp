@@ -119,6 +119,7 @@ void VideoPort::reset_channel() {
         f.data.clear();
         f.pending.clear();
         f.schedule.clear();
+        f.next_arrival = kNoArrival;
         f.accepted = 0;
         f.events_issued = 0;
         f.awaiting_service = false;
@@ -158,10 +159,14 @@ std::optional<uint64_t> VideoPort::arrival_of_pending(const Fifo& fifo, uint64_t
 }
 
 void VideoPort::advance_fifo(Fifo& fifo, uint64_t cycle) {
+    if (cycle < fifo.next_arrival)
+        return;  // nothing has arrived since the last advance (most EDMA reads of the others)
     while (!fifo.schedule.empty()) {
         Segment& s = fifo.schedule.front();
-        if (s.arrival(s.consumed) > cycle)
-            break;
+        if (s.arrival(s.consumed) > cycle) {
+            fifo.next_arrival = s.arrival(s.consumed);
+            return;
+        }
         uint64_t arrived = s.count;
         if (cycle < s.last)
             arrived = std::min<uint64_t>(s.count, (cycle - s.first) / s.period + 1);
@@ -183,10 +188,13 @@ void VideoPort::advance_fifo(Fifo& fifo, uint64_t cycle) {
         }
         fifo.peak = std::max<uint32_t>(fifo.peak, static_cast<uint32_t>(fifo.data.size()));
         s.consumed += static_cast<uint32_t>(k);
-        if (s.consumed < s.count)
-            break;
+        if (s.consumed < s.count) {
+            fifo.next_arrival = s.arrival(s.consumed);
+            return;
+        }
         fifo.schedule.pop_front();
     }
+    fifo.next_arrival = kNoArrival;
 }
 
 void VideoPort::advance(uint64_t cycle, bool raise) {
@@ -449,6 +457,8 @@ void VideoPort::push_line(Fifo& fifo, const uint8_t* bytes, uint32_t count, uint
     fifo.pending.append(bytes, count);
     fifo.pending.append_fill(padded - count, 0);
     fifo.schedule.push_back(Segment{first, period, last, padded});
+    // Lines arrive in time order: only a segment pushed into an empty schedule comes first.
+    fifo.next_arrival = std::min(fifo.next_arrival, fifo.schedule.back().arrival(0));
 }
 
 void VideoPort::capture_line(const uint8_t* active, size_t n_active, uint64_t a0) {

@@ -200,6 +200,7 @@ public:
 private:
     // Arrival schedule of `count` consecutive bytes: byte i enters at cycle
     // min(first + i * period, last) (line-end padding arrives with the last real byte).
+    static constexpr uint64_t kNoArrival = ~uint64_t{0};
     struct Segment {
         uint64_t first;
         uint64_t period;
@@ -217,6 +218,9 @@ private:
         ByteQueue data;     // accepted bytes, oldest first
         ByteQueue pending;  // scheduled bytes not yet arrived
         std::deque<Segment> schedule;
+        // Cycle of the next scheduled byte, kNoArrival if none: advance_fifo() returns at
+        // once before it.
+        uint64_t next_arrival = kNoArrival;
         uint64_t accepted = 0;  // total bytes accepted
         uint64_t dropped = 0;
         uint32_t peak = 0;
