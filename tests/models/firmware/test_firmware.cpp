@@ -249,6 +249,44 @@ std::string run_in_child(const std::function<std::string()>& body) {
     return text;
 }
 
+// Urgent 2 KiB background reads every 400 us (800 of them): they leave gaps to run ahead in
+// and keep the EMIF busy at other times, so work issued at another instant would show.
+Board::Options with_urgent_background_reads() {
+    Board::Options options;
+    for (int i = 0; i < 800; ++i) {
+        options.traffic.push_back({sc_core::sc_time(400.0 * i, sc_core::SC_US), 2048, true,
+                                   static_cast<uint64_t>(0x01000000 + (i % 64) * 2048)});
+    }
+    options.traffic_priority = 0;
+    return options;
+}
+
+// Lines of `other` that differ from the same line of `reference` (one line per stop).
+int differing_lines(const std::string& reference, const std::string& other) {
+    std::istringstream a(reference), b(other);
+    int n = 0;
+    for (std::string x, y; std::getline(a, x) && std::getline(b, y);)
+        n += x != y;
+    return n;
+}
+
+// The stop tests: one line of `what` per stop, from runs that wait, that run ahead within the
+// caller's limit and that run ahead without it. With the limit every stop matches the waiting
+// run; without it some stops come after work issued beyond them, which is what the limit is
+// for (if SystemC ever showed an sc_start's end as pending activity, that count would be 0).
+void expect_the_limit_matters(const char* what, int stops, const std::string& waiting,
+                              const std::string& limited, const std::string& unlimited) {
+    std::printf(
+        "[ stop     ] stops where %s differ from waiting: limited %d, unlimited %d of %d; "
+        "first %s, last %s\n",
+        what, differing_lines(waiting, limited), differing_lines(waiting, unlimited), stops,
+        waiting.substr(0, waiting.find('\n')).c_str(),
+        waiting.substr(waiting.rfind('\n', waiting.size() - 2) + 1).c_str());
+    ASSERT_NE(waiting, "child failed");
+    EXPECT_EQ(limited, waiting);
+    EXPECT_GT(differing_lines(waiting, unlimited), 0);
+}
+
 }  // namespace
 
 TEST(Firmware, TwoRunsGiveIdenticalResults) {
@@ -420,12 +458,7 @@ TEST(Firmware, LargerLineFillBatchesIssueTheSameFillsWithFewerWaits) {
 TEST(Firmware, RunningSlicesAheadChangesNothingButTheNumberOfWaits) {
     auto run = [](bool run_ahead) {
         return run_in_child([run_ahead] {
-            Board::Options options;
-            for (int i = 0; i < 800; ++i) {
-                options.traffic.push_back({sc_core::sc_time(400.0 * i, sc_core::SC_US), 2048, true,
-                                           static_cast<uint64_t>(0x01000000 + (i % 64) * 2048)});
-            }
-            options.traffic_priority = 0;
+            Board::Options options = with_urgent_background_reads();
             Bench b(4, 3, false, options, {}, run_ahead);
             b.run(4);
             std::ostringstream o;
@@ -482,24 +515,7 @@ TEST(Firmware, RunAheadStopsWhereTheCallersSimulationStops) {
     const std::string waiting = run(false, false);
     const std::string limited = run(true, true);
     const std::string unlimited = run(true, false);
-    auto differing_stops = [&waiting](const std::string& other) {
-        std::istringstream a(waiting), b(other);
-        int n = 0;
-        for (uint64_t x = 0, y = 0; a >> x && b >> y;)
-            n += x != y;
-        return n;
-    };
-    std::printf(
-        "[ stop     ] stops where the EMIF bytes differ from waiting: limited %d, "
-        "unlimited %d of %d; bytes from %s to %s\n",
-        differing_stops(limited), differing_stops(unlimited), kStops,
-        waiting.substr(0, waiting.find('\n')).c_str(),
-        waiting.substr(waiting.rfind('\n', waiting.size() - 2) + 1).c_str());
-    ASSERT_NE(waiting, "child failed");
-    EXPECT_EQ(limited, waiting);
-    // Without the limit some stops come after fills issued beyond them, which is what the
-    // limit is for (if SystemC ever showed an sc_start's end as pending, this would be 0).
-    EXPECT_GT(differing_stops(unlimited), 0);
+    expect_the_limit_matters("the L2 controller's EMIF bytes", kStops, waiting, limited, unlimited);
 }
 
 // The EDMA's run-ahead (EdmaConfig::run_ahead) keeps only burst waits in which nothing else
@@ -510,12 +526,7 @@ TEST(Firmware, RunAheadStopsWhereTheCallersSimulationStops) {
 TEST(Firmware, RunningBurstsAheadChangesNothingButTheNumberOfWaits) {
     auto run = [](bool edma_run_ahead) {
         return run_in_child([edma_run_ahead] {
-            Board::Options options;
-            for (int i = 0; i < 800; ++i) {
-                options.traffic.push_back({sc_core::sc_time(400.0 * i, sc_core::SC_US), 2048, true,
-                                           static_cast<uint64_t>(0x01000000 + (i % 64) * 2048)});
-            }
-            options.traffic_priority = 0;
+            Board::Options options = with_urgent_background_reads();
             options.edma_run_ahead = edma_run_ahead;
             Bench b(4, 3, false, options);
             std::ostringstream fills;
@@ -599,22 +610,8 @@ TEST(Firmware, BurstRunAheadStopsWhereTheCallersSimulationStops) {
     const std::string waiting = run(false, false);
     const std::string limited = run(true, true);
     const std::string unlimited = run(true, false);
-    auto differing_stops = [&waiting](const std::string& other) {
-        std::istringstream a(waiting), b(other);
-        int n = 0;
-        for (std::string x, y; std::getline(a, x) && std::getline(b, y);)
-            n += x != y;
-        return n;
-    };
-    std::printf(
-        "[ stop     ] stops where the EDMA's EMIF bytes differ from waiting: limited %d, "
-        "unlimited %d of %d; bytes from %s to %s\n",
-        differing_stops(limited), differing_stops(unlimited), kStops,
-        waiting.substr(0, waiting.find(' ')).c_str(),
-        waiting.substr(waiting.rfind('\n', waiting.size() - 2) + 1).c_str());
-    ASSERT_NE(waiting, "child failed");
-    EXPECT_EQ(limited, waiting);
-    EXPECT_GT(differing_stops(unlimited), 0);
+    expect_the_limit_matters("the EDMA's EMIF bytes and the SDRAM's busy cycles", kStops, waiting,
+                             limited, unlimited);
 }
 
 TEST(Firmware, AOneBufferRingIsCaughtAsABufferRace) {
