@@ -106,8 +106,8 @@ public:
     // access() for a caller that needs only the span (the EMIF's TLM path: every EDMA burst
     // and line fill, ~10^6 calls per traces/default run): the same state changes, without
     // building the per-burst record on the common path (a burst inside one row, no refresh
-    // due, power-of-two geometry).
-    // Inline: the EMIF calls it per chunk, and the call was a fifth of its cost.
+    // due, power-of-two geometry). Inline: the EMIF calls it per chunk, and the call was a
+    // fifth of its cost.
     SdramSpan time_burst(uint64_t earliest_cycle, uint64_t offset, uint64_t bytes, bool is_read) {
         const uint64_t start = std::max(earliest_cycle, busy_until_);
         // The common case in a straight line, with the arithmetic of access()'s loop for one
@@ -139,6 +139,7 @@ public:
         busy_until_ = start + cycles;
         return {start, busy_until_};
     }
+
     // What access() would cost from `start_cycle` with the current bank state, ignoring
     // refresh and the timeline (for the cost model and tests); no state change.
     uint64_t burst_cycles(uint64_t offset, uint64_t bytes, bool is_read) const;

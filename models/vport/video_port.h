@@ -198,9 +198,9 @@ public:
     Register vcaevtct{"VCAEVTCT", vp::kVcaevtct, 0};
 
 private:
+    static constexpr uint64_t kNoArrival = ~uint64_t{0};  // Fifo::next_arrival: none scheduled
     // Arrival schedule of `count` consecutive bytes: byte i enters at cycle
     // min(first + i * period, last) (line-end padding arrives with the last real byte).
-    static constexpr uint64_t kNoArrival = ~uint64_t{0};
     struct Segment {
         uint64_t first;
         uint64_t period;
