@@ -303,22 +303,19 @@ void Emif::transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay) {
     const bool is_read = tx.is_read();
     // Split at burst-size boundaries: a cache line fill is one burst, a long CPU copy many;
     // after the first chunk every chunk starts on a boundary. The data moved above
-    // (storage_.execute), so each chunk is timed and counted only, as serve() would for a
-    // timing-only request, without building its BurstCompletion: this loop runs for every
-    // line fill and EDMA write.
-    const uint64_t stop = offset + length;
-    uint64_t pos = offset;
-    uint64_t chunk_end = std::min(stop, (pos / config_.burst_bytes + 1) * config_.burst_bytes);
-    uint64_t cycle = arrival;
-    while (pos < stop) {
-        const auto bytes = static_cast<uint32_t>(chunk_end - pos);
-        const SdramSpan burst = sdram_.time_burst(cycle, pos, bytes, is_read);
-        account(master, is_read, bytes, cycle, burst.start_cycle, burst.end_cycle);
-        cycle = burst.end_cycle;
-        pos = chunk_end;
-        chunk_end = std::min(stop, pos + config_.burst_bytes);
-    }
-    const uint64_t end = cycle;
+    // (storage_.execute), so the chunks are timed and counted only, as serve() would for
+    // timing-only requests, without a BurstCompletion each: this runs for every line fill
+    // and EDMA write.
+    const SdramRun run = sdram_.time_run(arrival, offset, length, config_.burst_bytes, is_read);
+    // Per chunk, account() would add the chunk's span to the busy cycles and its end minus
+    // its arrival (the previous chunk's end) to the latency sum: the sums telescope.
+    EmifMasterStats& s = stats_[static_cast<size_t>(master)];
+    s.bursts += run.bursts;
+    (is_read ? s.bytes_read : s.bytes_written) += length;
+    s.busy_cycles += run.busy_cycles;
+    s.latency_sum_cycles += run.end_cycle - arrival;
+    s.latency_max_cycles = std::max(s.latency_max_cycles, run.max_latency_cycles);
+    const uint64_t end = run.end_cycle;
     // The annotation covers the whole access. The statistics count each chunk as a burst
     // with its latency from the previous chunk's end, so only the first chunk carries the
     // queueing; that keeps per-burst latencies comparable across masters.

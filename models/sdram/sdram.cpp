@@ -222,6 +222,53 @@ SdramSpan Sdram::time_burst_general(uint64_t earliest_cycle, uint64_t offset, ui
     return {b.start_cycle, b.end_cycle};
 }
 
+SdramRun Sdram::time_run(uint64_t arrival_cycle, uint64_t offset, uint64_t length,
+                         uint32_t burst_bytes, bool is_read) {
+    SdramRun run;
+    run.end_cycle = arrival_cycle;
+    const uint64_t stop = offset + length;
+    uint64_t pos = offset;
+    uint64_t chunk_end = std::min(stop, (pos / burst_bytes + 1) * burst_bytes);
+    // A full chunk in the row its predecessor left open: a row hit of a fixed cost.
+    const uint64_t full_beats = words_of(burst_bytes);
+    const uint64_t hit_cycles = full_beats + (is_read ? timing_.cas_latency : 0);
+    const bool full_chunks_are_whole_words = burst_bytes % geometry_.bus_bytes == 0;
+    while (pos < stop) {
+        const SdramSpan span = time_burst(run.end_cycle, pos, chunk_end - pos, is_read);
+        run.busy_cycles += span.end_cycle - span.start_cycle;
+        run.max_latency_cycles = std::max(run.max_latency_cycles, span.end_cycle - run.end_cycle);
+        ++run.bursts;
+        run.end_cycle = span.end_cycle;
+        const uint64_t row = row_index(chunk_end - 1);
+        pos = chunk_end;
+        chunk_end = std::min(stop, pos + burst_bytes);
+        if (!shifts_only_ || !full_chunks_are_whole_words || pos >= stop || row_index(pos) != row ||
+            next_refresh_cycle_ <= run.end_cycle)
+            continue;
+        // The full chunks that follow inside the same row, before the next refresh falls due
+        // (time_burst refreshes first when a burst would start at or after it), and inside the
+        // device (beyond it time_burst throws).
+        const uint64_t row_end = (row + 1) << row_shift_;
+        const uint64_t limit = std::min({stop, row_end, geometry_.size_bytes});
+        const uint64_t due = (next_refresh_cycle_ - run.end_cycle + hit_cycles - 1) / hit_cycles;
+        const uint64_t hits = limit > pos ? std::min((limit - pos) / burst_bytes, due) : 0;
+        if (hits == 0)
+            continue;
+        stats_.bursts += hits;
+        stats_.row_hits += hits;
+        stats_.data_cycles += hits * full_beats;
+        stats_.busy_cycles += hits * hit_cycles;
+        busy_until_ = run.end_cycle + hits * hit_cycles;
+        run.busy_cycles += hits * hit_cycles;
+        run.max_latency_cycles = std::max(run.max_latency_cycles, hit_cycles);
+        run.bursts += hits;
+        run.end_cycle = busy_until_;
+        pos += hits * burst_bytes;
+        chunk_end = std::min(stop, pos + burst_bytes);
+    }
+    return run;
+}
+
 uint64_t Sdram::activation_cycles(uint32_t open, uint32_t row) const {
     if (open == row + 1)
         return 0;                                         // row hit

@@ -65,6 +65,16 @@ struct SdramSpan {
     uint64_t end_cycle = 0;
 };
 
+// What a run of bursts cost (Sdram::time_run): what the EMIF's statistics need of it.
+struct SdramRun {
+    uint64_t end_cycle = 0;    // the last burst's end
+    uint64_t bursts = 0;       // bursts the run was split into
+    uint64_t busy_cycles = 0;  // sum of the bursts' spans (start to end)
+    // Largest end minus arrival of one burst; the first burst arrives at the run's arrival,
+    // each further one at its predecessor's end.
+    uint64_t max_latency_cycles = 0;
+};
+
 struct SdramStats {
     uint64_t bursts = 0;
     uint64_t row_hits = 0;
@@ -139,6 +149,15 @@ public:
         busy_until_ = start + cycles;
         return {start, busy_until_};
     }
+
+    // time_burst() for each `burst_bytes`-aligned chunk of [offset, offset + length), each
+    // arriving at its predecessor's end, the first at `arrival_cycle`: what the EMIF serves
+    // for one TLM access. The row hits that follow a chunk in its row are counted in one
+    // step (a line fill run is 4 chunks on average, a CPU copy more), which gives the same
+    // state and the same run as the chunk-by-chunk calls (SdramTimeRun tests compare them).
+    // burst_bytes must be > 0.
+    SdramRun time_run(uint64_t arrival_cycle, uint64_t offset, uint64_t length,
+                      uint32_t burst_bytes, bool is_read);
 
     // What access() would cost from `start_cycle` with the current bank state, ignoring
     // refresh and the timeline (for the cost model and tests); no state change.

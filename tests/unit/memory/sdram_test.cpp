@@ -232,6 +232,66 @@ TEST(SdramTimeBurst, IsAccessWithoutTheRecord) {
     EXPECT_THROW(s.time_burst(0, 0, 0, true), std::out_of_range);
 }
 
+// time_run() is time_burst() chunk by chunk, each chunk arriving at its predecessor's end:
+// the same run and the same state after every call, with runs that cross rows, start and
+// end off a chunk boundary, meet refreshes, and use bursts that are not whole bus words.
+TEST(SdramTimeRun, IsTimeBurstChunkByChunk) {
+    SdramGeometry odd;
+    odd.banks = 3;
+    odd.bus_bytes = 6;
+    for (const SdramGeometry& g : {SdramGeometry{}, odd}) {
+        for (const uint32_t burst : {128u, 96u, 64u, 20u}) {
+            SdramTiming t;
+            t.refresh_period_cycles = 700;
+            Sdram by_run(g, t), by_chunk(g, t);
+            uint64_t lcg = 777, cycle = 0;
+            auto next = [&lcg] {
+                lcg = lcg * 6364136223846793005ull + 1442695040888963407ull;
+                return lcg >> 33;
+            };
+            for (int i = 0; i < 3000; ++i) {
+                const uint64_t length = 1 + next() % 3000;
+                const uint64_t offset = next() % 4 == 0 ? next() % (g.size_bytes - length)
+                                                        : (next() % 256) * 32 + (next() % 3) * 2048;
+                const bool is_read = next() % 2 == 0;
+                cycle += next() % 200;
+                const SdramRun run = by_run.time_run(cycle, offset, length, burst, is_read);
+                SdramRun expected;
+                expected.end_cycle = cycle;
+                for (uint64_t pos = offset; pos < offset + length;) {
+                    const uint64_t end = std::min(offset + length, (pos / burst + 1) * burst);
+                    const SdramSpan s =
+                        by_chunk.time_burst(expected.end_cycle, pos, end - pos, is_read);
+                    expected.busy_cycles += s.end_cycle - s.start_cycle;
+                    expected.max_latency_cycles =
+                        std::max(expected.max_latency_cycles, s.end_cycle - expected.end_cycle);
+                    ++expected.bursts;
+                    expected.end_cycle = s.end_cycle;
+                    pos = end;
+                }
+                ASSERT_EQ(run.end_cycle, expected.end_cycle) << burst << " " << i;
+                ASSERT_EQ(run.bursts, expected.bursts) << burst << " " << i;
+                ASSERT_EQ(run.busy_cycles, expected.busy_cycles) << burst << " " << i;
+                ASSERT_EQ(run.max_latency_cycles, expected.max_latency_cycles) << burst << " " << i;
+                ASSERT_EQ(by_run.busy_until(), by_chunk.busy_until()) << i;
+                ASSERT_EQ(by_run.next_refresh_cycle(), by_chunk.next_refresh_cycle()) << i;
+                const SdramStats& x = by_chunk.stats();
+                const SdramStats& y = by_run.stats();
+                ASSERT_EQ(y.bursts, x.bursts) << i;
+                ASSERT_EQ(y.row_hits, x.row_hits) << i;
+                ASSERT_EQ(y.row_idle, x.row_idle) << i;
+                ASSERT_EQ(y.row_conflicts, x.row_conflicts) << i;
+                ASSERT_EQ(y.refreshes, x.refreshes) << i;
+                ASSERT_EQ(y.refresh_cycles, x.refresh_cycles) << i;
+                ASSERT_EQ(y.data_cycles, x.data_cycles) << i;
+                ASSERT_EQ(y.busy_cycles, x.busy_cycles) << i;
+            }
+            EXPECT_GT(by_run.stats().refreshes, 100u);
+            EXPECT_GT(by_run.stats().row_conflicts, 100u);
+        }
+    }
+}
+
 TEST(Sdram, OutOfRangeBurstThrows) {
     Sdram s = make_sdram();
     EXPECT_THROW(s.access(0, (32u << 20) - 4, 8, true), std::out_of_range);
