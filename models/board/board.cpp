@@ -246,4 +246,14 @@ tlm::tlm_response_status Board::transport(tlm::tlm_command cmd, uint64_t address
     return transport_tx_.get_response_status();
 }
 
+tlm::tlm_response_status Board::time_line_fill(uint64_t address, unsigned length,
+                                               sc_core::sc_time& delay) {
+    const uint64_t base = address_region(RegionId::kSdramCe0).base;
+    if (address < base)
+        return tlm::TLM_ADDRESS_ERROR_RESPONSE;
+    return emif_->time_access(MasterKind::kL2Cache, address - base, length, true, delay)
+               ? tlm::TLM_OK_RESPONSE
+               : tlm::TLM_ADDRESS_ERROR_RESPONSE;
+}
+
 }  // namespace dm642

@@ -148,6 +148,11 @@ public:
     tlm::tlm_response_status transport(tlm::tlm_command cmd, uint64_t address, void* data,
                                        unsigned length, sc_core::sc_time& delay,
                                        MasterKind master = MasterKind::kCpu);
+    // A timing-only read of `length` bytes at `address` for the L2 controller's line fills:
+    // the EMIF times and counts it as the read transport() would make (Emif::time_access),
+    // and no bytes move. TLM_ADDRESS_ERROR_RESPONSE unless the range lies in the SDRAM.
+    tlm::tlm_response_status time_line_fill(uint64_t address, unsigned length,
+                                            sc_core::sc_time& delay);
 
 private:
     // Binds the next Bus output to `target` and maps the region there.

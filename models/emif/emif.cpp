@@ -289,8 +289,6 @@ void Emif::complete() {
 }
 
 void Emif::transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay) {
-    const uint64_t offset = tx.get_address();
-    const uint64_t length = tx.get_data_length();
     const MasterKind master = master_of(tx);
     if (!storage_.execute(tx)) {
         ++stats_[static_cast<size_t>(master)].errors;
@@ -298,29 +296,42 @@ void Emif::transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay) {
     }
     if (tx.get_command() == tlm::TLM_IGNORE_COMMAND)
         return;
+    // The data moved above (storage_.execute); what is left is the bus.
+    time_chunks(master, tx.get_address(), tx.get_data_length(), tx.is_read(), delay);
+    tx.set_dmi_allowed(true);
+}
+
+bool Emif::time_access(MasterKind master, uint64_t offset, uint64_t length, bool is_read,
+                       sc_core::sc_time& delay) {
+    if (!in_window(offset, length)) {
+        ++stats_[static_cast<size_t>(master)].errors;
+        return false;
+    }
+    time_chunks(master, offset, length, is_read, delay);
+    return true;
+}
+
+void Emif::time_chunks(MasterKind master, uint64_t offset, uint64_t length, bool is_read,
+                       sc_core::sc_time& delay) {
     const sc_core::sc_time now = sc_core::sc_time_stamp();
     const uint64_t arrival = eclk_.next_cycle_at_or_after(now + delay);
-    const bool is_read = tx.is_read();
     // Split at burst-size boundaries: a cache line fill is one burst, a long CPU copy many;
-    // after the first chunk every chunk starts on a boundary. The data moved above
-    // (storage_.execute), so the chunks are timed and counted only, as serve() would for
-    // timing-only requests, without a BurstCompletion each: this runs for every line fill
-    // and EDMA write.
+    // after the first chunk every chunk starts on a boundary. The chunks are timed and
+    // counted only, as serve() would for timing-only requests, without a BurstCompletion
+    // each: this runs for every line fill and EDMA write.
     const SdramRun run = sdram_.time_run(arrival, offset, length, config_.burst_bytes, is_read);
     // Per chunk, account() would add the chunk's span to the busy cycles and its end minus
-    // its arrival (the previous chunk's end) to the latency sum: the sums telescope.
+    // its arrival (the previous chunk's end) to the latency sum: the sums telescope. Only the
+    // first chunk carries the queueing; that keeps per-burst latencies comparable across
+    // masters.
     EmifMasterStats& s = stats_[static_cast<size_t>(master)];
     s.bursts += run.bursts;
     (is_read ? s.bytes_read : s.bytes_written) += length;
     s.busy_cycles += run.busy_cycles;
     s.latency_sum_cycles += run.end_cycle - arrival;
     s.latency_max_cycles = std::max(s.latency_max_cycles, run.max_latency_cycles);
-    const uint64_t end = run.end_cycle;
-    // The annotation covers the whole access. The statistics count each chunk as a burst
-    // with its latency from the previous chunk's end, so only the first chunk carries the
-    // queueing; that keeps per-burst latencies comparable across masters.
-    delay = eclk_.time_of_cycle(end) - now;
-    tx.set_dmi_allowed(true);
+    // The annotation covers the whole access.
+    delay = eclk_.time_of_cycle(run.end_cycle) - now;
 }
 
 unsigned int Emif::transport_dbg(tlm::tlm_generic_payload& tx) {

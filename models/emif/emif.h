@@ -137,6 +137,13 @@ public:
     size_t pending_bursts() const { return pending_.size(); }
 
     void transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay);
+    // What transport() does to the bus for an access of `length` bytes at `offset` (from
+    // kSdramBase), arriving `delay` after now, without moving data: timed, queued behind the
+    // bus and counted for `master` alike; `delay` becomes the access's end. For on-chip
+    // masters whose bytes the model does not carry (the L2 controller's line fills: the
+    // kernels read the pixels natively). Returns false, and counts an error, outside CE0.
+    bool time_access(MasterKind master, uint64_t offset, uint64_t length, bool is_read,
+                     sc_core::sc_time& delay);
     unsigned int transport_dbg(tlm::tlm_generic_payload& tx);
     bool get_direct_mem_ptr(tlm::tlm_generic_payload& tx, tlm::tlm_dmi& dmi);
 
@@ -164,6 +171,9 @@ private:
     void account(MasterKind master, bool is_read, uint32_t bytes, uint64_t arrival_cycle,
                  uint64_t start_cycle, uint64_t end_cycle);
     bool in_window(uint64_t offset, uint64_t bytes) const;
+    // The bus part of transport() and time_access(): chunks, timing, statistics, delay.
+    void time_chunks(MasterKind master, uint64_t offset, uint64_t length, bool is_read,
+                     sc_core::sc_time& delay);
 
     EmifConfig config_;
     ClockDomain eclk_;

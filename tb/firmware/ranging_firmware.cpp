@@ -357,11 +357,7 @@ uint64_t RangingFirmware::issue_line_fills(TaskContext& ctx, uint64_t count,
         if (run_lines == 0)
             return;
         const auto bytes = static_cast<unsigned>(run_lines * kLineFillBytes);
-        if (fill_buffer_.size() < bytes)
-            fill_buffer_.resize(bytes);
-        const auto status =
-            board_.transport(tlm::TLM_READ_COMMAND, run_address, fill_buffer_.data(), bytes, delay,
-                             MasterKind::kL2Cache);
+        const auto status = board_.time_line_fill(run_address, bytes, delay);
         fill_errors_ += status != tlm::TLM_OK_RESPONSE ? run_lines : 0;
         run_lines = 0;
     };
