@@ -229,6 +229,11 @@ SdramRun Sdram::time_run(uint64_t arrival_cycle, uint64_t offset, uint64_t lengt
     const uint64_t stop = offset + length;
     uint64_t pos = offset;
     uint64_t chunk_end = std::min(stop, (pos / burst_bytes + 1) * burst_bytes);
+    if (chunk_end == stop && length > 0) {  // one chunk (every EDMA burst at the defaults)
+        const SdramSpan span = time_burst(arrival_cycle, offset, length, is_read);
+        return {span.end_cycle, 1, span.end_cycle - span.start_cycle,
+                span.end_cycle - arrival_cycle};
+    }
     // A full chunk in the row its predecessor left open: a row hit of a fixed cost.
     const uint64_t full_beats = words_of(burst_bytes);
     const uint64_t hit_cycles = full_beats + (is_read ? timing_.cas_latency : 0);
@@ -242,12 +247,12 @@ SdramRun Sdram::time_run(uint64_t arrival_cycle, uint64_t offset, uint64_t lengt
         const uint64_t row = row_index(chunk_end - 1);
         pos = chunk_end;
         chunk_end = std::min(stop, pos + burst_bytes);
-        if (!shifts_only_ || !full_chunks_are_whole_words || pos >= stop || row_index(pos) != row ||
+        if (!shifts_only_ || !full_chunks_are_whole_words || pos >= stop ||
             next_refresh_cycle_ <= run.end_cycle)
             continue;
-        // The full chunks that follow inside the same row, before the next refresh falls due
-        // (time_burst refreshes first when a burst would start at or after it), and inside the
-        // device (beyond it time_burst throws).
+        // The full chunks that follow inside the same row (none when pos starts the next
+        // one), before the next refresh falls due (time_burst refreshes first when a burst
+        // would start at or after it), and inside the device (beyond it time_burst throws).
         const uint64_t row_end = (row + 1) << row_shift_;
         const uint64_t limit = std::min({stop, row_end, geometry_.size_bytes});
         const uint64_t due = (next_refresh_cycle_ - run.end_cycle + hit_cycles - 1) / hit_cycles;
