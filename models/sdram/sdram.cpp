@@ -228,7 +228,14 @@ SdramRun Sdram::time_run(uint64_t arrival_cycle, uint64_t offset, uint64_t lengt
     run.end_cycle = arrival_cycle;
     const uint64_t stop = offset + length;
     uint64_t pos = offset;
-    uint64_t chunk_end = std::min(stop, (pos / burst_bytes + 1) * burst_bytes);
+    // Divisions by the burst size are shifts when it is a power of two (the default 128):
+    // a 64-bit division costs tens of cycles, and this runs per EDMA burst and line fill.
+    const bool burst_pow2 = (burst_bytes & (burst_bytes - 1)) == 0;
+    const int burst_shift = burst_pow2 ? __builtin_ctz(burst_bytes) : 0;
+    auto bursts_in = [&](uint64_t bytes) {
+        return burst_pow2 ? bytes >> burst_shift : bytes / burst_bytes;
+    };
+    uint64_t chunk_end = std::min(stop, (bursts_in(pos) + 1) * burst_bytes);
     if (chunk_end == stop && length > 0) {  // one chunk (every EDMA burst at the defaults)
         const SdramSpan span = time_burst(arrival_cycle, offset, length, is_read);
         return {span.end_cycle, 1, span.end_cycle - span.start_cycle,
@@ -237,7 +244,8 @@ SdramRun Sdram::time_run(uint64_t arrival_cycle, uint64_t offset, uint64_t lengt
     // A full chunk in the row its predecessor left open: a row hit of a fixed cost.
     const uint64_t full_beats = words_of(burst_bytes);
     const uint64_t hit_cycles = full_beats + (is_read ? timing_.cas_latency : 0);
-    const bool full_chunks_are_whole_words = burst_bytes % geometry_.bus_bytes == 0;
+    const bool full_chunks_are_whole_words =
+        shifts_only_ && (burst_bytes & (geometry_.bus_bytes - 1)) == 0;
     while (pos < stop) {
         const SdramSpan span = time_burst(run.end_cycle, pos, chunk_end - pos, is_read);
         run.busy_cycles += span.end_cycle - span.start_cycle;
@@ -247,18 +255,20 @@ SdramRun Sdram::time_run(uint64_t arrival_cycle, uint64_t offset, uint64_t lengt
         const uint64_t row = row_index(chunk_end - 1);
         pos = chunk_end;
         chunk_end = std::min(stop, pos + burst_bytes);
-        if (!shifts_only_ || !full_chunks_are_whole_words || pos >= stop ||
-            next_refresh_cycle_ <= run.end_cycle)
+        if (!full_chunks_are_whole_words || pos >= stop || next_refresh_cycle_ <= run.end_cycle)
             continue;
         // The full chunks that follow inside the same row (none when pos starts the next
         // one), before the next refresh falls due (time_burst refreshes first when a burst
         // would start at or after it), and inside the device (beyond it time_burst throws).
         const uint64_t row_end = (row + 1) << row_shift_;
         const uint64_t limit = std::min({stop, row_end, geometry_.size_bytes});
-        const uint64_t due = (next_refresh_cycle_ - run.end_cycle + hit_cycles - 1) / hit_cycles;
-        const uint64_t hits = limit > pos ? std::min((limit - pos) / burst_bytes, due) : 0;
+        uint64_t hits = limit > pos ? bursts_in(limit - pos) : 0;
         if (hits == 0)
             continue;
+        // Hit j starts at end + j * hit_cycles, which must stay before the refresh.
+        const uint64_t to_refresh = next_refresh_cycle_ - run.end_cycle;
+        if ((hits - 1) * hit_cycles >= to_refresh)
+            hits = (to_refresh + hit_cycles - 1) / hit_cycles;
         stats_.bursts += hits;
         stats_.row_hits += hits;
         stats_.data_cycles += hits * full_beats;
