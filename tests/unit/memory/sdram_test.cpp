@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <utility>
 
 #include "models/core/params.h"
 #include "models/sdram/sdram.h"
@@ -178,6 +179,31 @@ TEST(Sdram, DisabledRefreshNeverStalls) {
     EXPECT_EQ(s.stats().refreshes, 0u);
 }
 
+// The bus timeline, the refresh schedule and every statistic of two devices agree.
+::testing::AssertionResult same_state(const Sdram& got, const Sdram& want) {
+    const SdramStats& x = want.stats();
+    const SdramStats& y = got.stats();
+    const std::pair<const char*, std::pair<uint64_t, uint64_t>> fields[] = {
+        {"busy_until", {got.busy_until(), want.busy_until()}},
+        {"next_refresh_cycle", {got.next_refresh_cycle(), want.next_refresh_cycle()}},
+        {"bursts", {y.bursts, x.bursts}},
+        {"row_hits", {y.row_hits, x.row_hits}},
+        {"row_idle", {y.row_idle, x.row_idle}},
+        {"row_conflicts", {y.row_conflicts, x.row_conflicts}},
+        {"refreshes", {y.refreshes, x.refreshes}},
+        {"refresh_cycles", {y.refresh_cycles, x.refresh_cycles}},
+        {"data_cycles", {y.data_cycles, x.data_cycles}},
+        {"busy_cycles", {y.busy_cycles, x.busy_cycles}},
+    };
+    for (const auto& [name, values] : fields) {
+        if (values.first != values.second) {
+            return ::testing::AssertionFailure()
+                   << name << " " << values.first << " != " << values.second;
+        }
+    }
+    return ::testing::AssertionSuccess();
+}
+
 // time_burst() is access() without the per-burst record: the same span and the same state
 // after every call, through row hits, idle banks, conflicts, row-crossing bursts and
 // refreshes, on the shift path and the division path.
@@ -206,21 +232,10 @@ TEST(SdramTimeBurst, IsAccessWithoutTheRecord) {
             const SdramSpan s = span_only.time_burst(cycle, offset, bytes, is_read);
             ASSERT_EQ(s.start_cycle, b.start_cycle) << i;
             ASSERT_EQ(s.end_cycle, b.end_cycle) << i;
-            ASSERT_EQ(span_only.busy_until(), with_record.busy_until()) << i;
-            ASSERT_EQ(span_only.next_refresh_cycle(), with_record.next_refresh_cycle()) << i;
-            const SdramStats& x = with_record.stats();
-            const SdramStats& y = span_only.stats();
-            ASSERT_EQ(y.bursts, x.bursts) << i;
-            ASSERT_EQ(y.row_hits, x.row_hits) << i;
-            ASSERT_EQ(y.row_idle, x.row_idle) << i;
-            ASSERT_EQ(y.row_conflicts, x.row_conflicts) << i;
-            ASSERT_EQ(y.refreshes, x.refreshes) << i;
-            ASSERT_EQ(y.refresh_cycles, x.refresh_cycles) << i;
-            ASSERT_EQ(y.data_cycles, x.data_cycles) << i;
-            ASSERT_EQ(y.busy_cycles, x.busy_cycles) << i;
-            hits = x.row_hits;
-            conflicts = x.row_conflicts;
-            refreshes = x.refreshes;
+            ASSERT_TRUE(same_state(span_only, with_record)) << i;
+            hits = with_record.stats().row_hits;
+            conflicts = with_record.stats().row_conflicts;
+            refreshes = with_record.stats().refreshes;
         }
         // The sequence reached every case it is meant to compare.
         EXPECT_GT(hits, 1000u);
@@ -273,18 +288,7 @@ TEST(SdramTimeRun, IsTimeBurstChunkByChunk) {
                 ASSERT_EQ(run.bursts, expected.bursts) << burst << " " << i;
                 ASSERT_EQ(run.busy_cycles, expected.busy_cycles) << burst << " " << i;
                 ASSERT_EQ(run.max_latency_cycles, expected.max_latency_cycles) << burst << " " << i;
-                ASSERT_EQ(by_run.busy_until(), by_chunk.busy_until()) << i;
-                ASSERT_EQ(by_run.next_refresh_cycle(), by_chunk.next_refresh_cycle()) << i;
-                const SdramStats& x = by_chunk.stats();
-                const SdramStats& y = by_run.stats();
-                ASSERT_EQ(y.bursts, x.bursts) << i;
-                ASSERT_EQ(y.row_hits, x.row_hits) << i;
-                ASSERT_EQ(y.row_idle, x.row_idle) << i;
-                ASSERT_EQ(y.row_conflicts, x.row_conflicts) << i;
-                ASSERT_EQ(y.refreshes, x.refreshes) << i;
-                ASSERT_EQ(y.refresh_cycles, x.refresh_cycles) << i;
-                ASSERT_EQ(y.data_cycles, x.data_cycles) << i;
-                ASSERT_EQ(y.busy_cycles, x.busy_cycles) << i;
+                ASSERT_TRUE(same_state(by_run, by_chunk)) << burst << " " << i;
             }
             EXPECT_GT(by_run.stats().refreshes, 100u);
             EXPECT_GT(by_run.stats().row_conflicts, 100u);
