@@ -167,7 +167,7 @@ private:
     void arbitrate();
     void complete();
     BurstCompletion serve(const BurstRequest& request, uint64_t arrival_cycle);
-    // Per-master statistics of one served burst (serve() and the b_transport chunks).
+    // Per-master statistics of one burst served by serve() (time_chunks() sums a run).
     void account(MasterKind master, bool is_read, uint32_t bytes, uint64_t arrival_cycle,
                  uint64_t start_cycle, uint64_t end_cycle);
     bool in_window(uint64_t offset, uint64_t bytes) const;

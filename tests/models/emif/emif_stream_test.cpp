@@ -11,6 +11,7 @@
 
 #include <tlm_utils/simple_initiator_socket.h>
 
+#include "models/core/master_id.h"
 #include "models/core/memory.h"
 #include "models/core/params.h"
 #include "models/emif/emif.h"
@@ -338,6 +339,80 @@ TEST(EmifTransport, AdjacentLinesInOneReadTimeLikeBackToBackReads) {
     EXPECT_EQ(sa.row_idle, sb.row_idle);
     EXPECT_EQ(sa.row_conflicts, sb.row_conflicts);
     EXPECT_EQ(sa.busy_cycles, sb.busy_cycles);
+}
+
+// time_access() is b_transport without the data: the same delays, the same per-master and
+// SDRAM statistics over a mix of reads and writes (chunks, row crossings, refreshes, queueing
+// behind earlier accesses), no byte moved; outside CE0 it fails and counts an error.
+TEST(EmifTimeAccess, IsTransportWithoutTheData) {
+    const EmifConfig cfg = EmifConfig::from(Config{});
+    Emif with_data("with_data", cfg), timing_only("timing_only", cfg);
+    BoardPorts data_ports("data_ports", with_data), timing_ports("timing_ports", timing_only);
+    std::vector<uint8_t> buf(4096, 0x5a);
+    uint64_t lcg = 99;
+    auto next = [&lcg] {
+        lcg = lcg * 6364136223846793005ull + 1442695040888963407ull;
+        return lcg >> 33;
+    };
+    int mismatches = 0;
+    Runner master("master", [&] {
+        for (int i = 0; i < 2000; ++i) {
+            const uint64_t bytes = 1 + next() % buf.size();
+            const uint64_t offset = next() % (cfg.geometry.size_bytes - bytes);
+            const bool is_read = next() % 3 != 0;
+            // Some accesses queue behind the previous one, some find the bus idle.
+            const sc_core::sc_time start = with_data.clock().time_of_cycle(next() % 300);
+            sc_core::sc_time d1 = start, d2 = start;
+            tlm::tlm_generic_payload tx;
+            tx.set_command(is_read ? tlm::TLM_READ_COMMAND : tlm::TLM_WRITE_COMMAND);
+            tx.set_address(offset);
+            tx.set_data_ptr(buf.data());
+            tx.set_data_length(static_cast<unsigned>(bytes));
+            tx.set_streaming_width(static_cast<unsigned>(bytes));
+            MasterIdExtension id;
+            id.kind = MasterKind::kL2Cache;
+            tx.set_extension(&id);
+            data_ports.data->b_transport(tx, d1);
+            tx.clear_extension(&id);
+            EXPECT_TRUE(tx.is_response_ok());
+            EXPECT_TRUE(timing_only.time_access(MasterKind::kL2Cache, offset, bytes, is_read, d2));
+            mismatches += d1 != d2;
+            if (i % 16 == 0)
+                sc_core::wait(d1);
+        }
+    });
+    sc_core::sc_start();
+    EXPECT_EQ(mismatches, 0);
+    const EmifMasterStats& a = with_data.stats(MasterKind::kL2Cache);
+    const EmifMasterStats& b = timing_only.stats(MasterKind::kL2Cache);
+    EXPECT_GT(a.bytes_written, 0u);
+    EXPECT_EQ(a.bursts, b.bursts);
+    EXPECT_EQ(a.bytes_read, b.bytes_read);
+    EXPECT_EQ(a.bytes_written, b.bytes_written);
+    EXPECT_EQ(a.busy_cycles, b.busy_cycles);
+    EXPECT_EQ(a.latency_sum_cycles, b.latency_sum_cycles);
+    EXPECT_EQ(a.latency_max_cycles, b.latency_max_cycles);
+    const SdramStats& sa = with_data.sdram().stats();
+    const SdramStats& sb = timing_only.sdram().stats();
+    EXPECT_GT(sa.refreshes, 10u);
+    EXPECT_GT(sa.row_conflicts, 100u);
+    EXPECT_EQ(sa.bursts, sb.bursts);
+    EXPECT_EQ(sa.row_hits, sb.row_hits);
+    EXPECT_EQ(sa.row_idle, sb.row_idle);
+    EXPECT_EQ(sa.row_conflicts, sb.row_conflicts);
+    EXPECT_EQ(sa.refreshes, sb.refreshes);
+    EXPECT_EQ(sa.busy_cycles, sb.busy_cycles);
+    // No byte moved through the timing-only EMIF's storage.
+    EXPECT_EQ(timing_only.storage().stats().writes, 0u);
+    EXPECT_EQ(timing_only.storage().stats().reads, 0u);
+    EXPECT_GT(with_data.storage().stats().writes, 0u);
+
+    sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
+    EXPECT_FALSE(
+        timing_only.time_access(MasterKind::kL2Cache, cfg.geometry.size_bytes - 4, 8, true, delay));
+    EXPECT_FALSE(timing_only.time_access(MasterKind::kL2Cache, 0, 0, true, delay));
+    EXPECT_EQ(delay, sc_core::SC_ZERO_TIME);
+    EXPECT_EQ(timing_only.stats(MasterKind::kL2Cache).errors, 2u);
 }
 
 }  // namespace
