@@ -257,10 +257,26 @@ void RangingFirmware::charge(TaskContext& ctx, const PipelineWorkload& work, con
         // the capture EDMA and background traffic at the EMIF in simulated-time order.
         const uint64_t per_slice = std::max(1u, fw_.fills_per_slice);
         const uint64_t slices = (static_cast<uint64_t>(mem.l2_misses) + per_slice - 1) / per_slice;
-        auto share = [slices](int64_t total, uint64_t i) {
-            const auto t = static_cast<uint64_t>(total);
-            return t * (i + 1) / slices - t * i / slices;
+        // Slice i's share of a total is t(i+1)/slices - ti/slices (floors): the quotient plus
+        // one whenever the remainders' running sum wraps. Stepped without a division per
+        // slice (203 000 slices in 25 default frames, three totals each).
+        struct EvenSplit {
+            uint64_t quotient, remainder, parts, carry = 0;
+            EvenSplit(int64_t total, uint64_t n)
+                : quotient(static_cast<uint64_t>(total) / n),
+                  remainder(static_cast<uint64_t>(total) % n),
+                  parts(n) {}
+            uint64_t next() {
+                carry += remainder;
+                if (carry < parts)
+                    return quotient;
+                carry -= parts;
+                return quotient + 1;
+            }
         };
+        EvenSplit l1d_split(mem.l1d_stall_cycles, slices);
+        EvenSplit cpu_split(k->cost.cpu_cycles, slices);
+        EvenSplit fill_split(mem.l2_misses, slices);
         // Slice i's fill stall and slice i+1's computation run back to back with nothing in
         // between, so they share one wait: the fills are still issued at the end of each
         // slice's computation, as with one wait per part, at a third of the scheduler cost.
@@ -283,8 +299,8 @@ void RangingFirmware::charge(TaskContext& ctx, const PipelineWorkload& work, con
         uint64_t base_cycle = cpu.next_cycle_at_or_after(ctx.now());
         std::optional<sc_core::sc_time> horizon;
         for (uint64_t i = 0; i < slices; ++i) {
-            const uint64_t l1d = share(mem.l1d_stall_cycles, i);
-            const uint64_t cpu_cycles = share(k->cost.cpu_cycles, i);
+            const uint64_t l1d = l1d_split.next();
+            const uint64_t cpu_cycles = cpu_split.next();
             bool ran_ahead = false;
             if (fw_.run_ahead && board_.cpu().current() == &ctx.thread().exec()) {
                 const uint64_t ahead = ahead_cpu + ahead_stall + fill_stall + cpu_cycles + l1d;
@@ -308,7 +324,7 @@ void RangingFirmware::charge(TaskContext& ctx, const PipelineWorkload& work, con
                 base_cycle = cpu.next_cycle_at_or_after(ctx.now());
                 horizon.reset();
             }
-            const uint64_t fills = share(mem.l2_misses, i);
+            const uint64_t fills = fill_split.next();
             fill_stall = issue_line_fills(ctx, fills, window,
                                           cpu.time_of_cycle(base_cycle + ahead_cpu + ahead_stall));
             charged.stall_cycles += static_cast<int64_t>(l1d + fill_stall);
@@ -361,14 +377,24 @@ uint64_t RangingFirmware::issue_line_fills(TaskContext& ctx, uint64_t count,
         fill_errors_ += status != tlm::TLM_OK_RESPONSE ? run_lines : 0;
         run_lines = 0;
     };
-    // The cursor walks the pair's lines, camera 0's then camera 1's, and wraps; split once
-    // here and stepped below (the divisions per fill showed in the profile). The lines of
-    // one camera's field are adjacent, so the walk goes a segment (up to the field's end) at
-    // a time rather than a line at a time (820 000 fills in 25 default frames).
-    const uint64_t first = fill_cursor_ % (kCameras * lines_per_field);
-    uint64_t camera = first / lines_per_field;
-    uint64_t line = first % lines_per_field;
+    // The cursor walks the pair's lines, camera 0's then camera 1's, and wraps. It is kept
+    // below the pair's line count (fixed for the run, as the capture plan is), so a call
+    // splits it without a division (count is a slice's few fills; the divisions showed in
+    // the profile). The lines of one camera's field are adjacent, so the walk goes a segment
+    // (up to the field's end) at a time rather than a line at a time (820 000 fills in 25
+    // default frames).
+    const uint64_t lines_per_pair = kCameras * lines_per_field;
+    if (fill_cursor_ >= lines_per_pair)
+        fill_cursor_ %= lines_per_pair;
+    uint64_t camera = 0;
+    uint64_t line = fill_cursor_;
+    while (line >= lines_per_field) {
+        line -= lines_per_field;
+        ++camera;
+    }
     fill_cursor_ += count;
+    if (fill_cursor_ >= lines_per_pair)
+        fill_cursor_ %= lines_per_pair;
     for (uint64_t remaining = count; remaining > 0;) {
         const uint64_t lines = std::min(remaining, lines_per_field - line);
         const uint64_t address = window.base[camera] + line * kLineFillBytes;

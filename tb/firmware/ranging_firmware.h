@@ -219,7 +219,7 @@ private:
     uint64_t isr_bus_errors_ = 0;
     uint64_t debug_reads_ = 0;
     uint64_t read_errors_ = 0;
-    uint64_t fill_cursor_ = 0;  // next line of the pair the line fills read
+    uint64_t fill_cursor_ = 0;  // next line of the pair the line fills read (below its count)
     // predict_ranging_kernel is a pure function of the kernel and the workload (the pipeline
     // and cost parameters are fixed for the run), and a scene that repeats gives the same
     // workloads frame after frame: its predictions are kept (11% of the field level's
