@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/support/emif_formula.h"
+#include "tests/support/sdram_state.h"
 #include "tests/support/thread_runner.h"
 
 #include <cmath>
@@ -331,14 +332,9 @@ TEST(EmifTransport, AdjacentLinesInOneReadTimeLikeBackToBackReads) {
     EXPECT_EQ(a.latency_sum_cycles, b.latency_sum_cycles);
     EXPECT_EQ(a.latency_max_cycles, b.latency_max_cycles);
     const SdramStats& sa = split.sdram().stats();
-    const SdramStats& sb = merged.sdram().stats();
     EXPECT_GE(sa.refreshes, 1u);
     EXPECT_GE(sa.row_idle + sa.row_conflicts, 2u) << "the lines open a second row";
-    EXPECT_EQ(sa.refreshes, sb.refreshes);
-    EXPECT_EQ(sa.row_hits, sb.row_hits);
-    EXPECT_EQ(sa.row_idle, sb.row_idle);
-    EXPECT_EQ(sa.row_conflicts, sb.row_conflicts);
-    EXPECT_EQ(sa.busy_cycles, sb.busy_cycles);
+    EXPECT_TRUE(testing::same_sdram_state(merged.sdram(), split.sdram()));
 }
 
 // time_access() is b_transport without the data: the same delays, the same per-master and
@@ -392,16 +388,9 @@ TEST(EmifTimeAccess, IsTransportWithoutTheData) {
     EXPECT_EQ(a.busy_cycles, b.busy_cycles);
     EXPECT_EQ(a.latency_sum_cycles, b.latency_sum_cycles);
     EXPECT_EQ(a.latency_max_cycles, b.latency_max_cycles);
-    const SdramStats& sa = with_data.sdram().stats();
-    const SdramStats& sb = timing_only.sdram().stats();
-    EXPECT_GT(sa.refreshes, 10u);
-    EXPECT_GT(sa.row_conflicts, 100u);
-    EXPECT_EQ(sa.bursts, sb.bursts);
-    EXPECT_EQ(sa.row_hits, sb.row_hits);
-    EXPECT_EQ(sa.row_idle, sb.row_idle);
-    EXPECT_EQ(sa.row_conflicts, sb.row_conflicts);
-    EXPECT_EQ(sa.refreshes, sb.refreshes);
-    EXPECT_EQ(sa.busy_cycles, sb.busy_cycles);
+    EXPECT_GT(with_data.sdram().stats().refreshes, 10u);
+    EXPECT_GT(with_data.sdram().stats().row_conflicts, 100u);
+    EXPECT_TRUE(testing::same_sdram_state(timing_only.sdram(), with_data.sdram()));
     // No byte moved through the timing-only EMIF's storage.
     EXPECT_EQ(timing_only.storage().stats().writes, 0u);
     EXPECT_EQ(timing_only.storage().stats().reads, 0u);

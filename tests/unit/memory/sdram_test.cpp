@@ -4,10 +4,10 @@
 
 #include <algorithm>
 #include <stdexcept>
-#include <utility>
 
 #include "models/core/params.h"
 #include "models/sdram/sdram.h"
+#include "tests/support/sdram_state.h"
 
 namespace dm642 {
 namespace {
@@ -179,31 +179,6 @@ TEST(Sdram, DisabledRefreshNeverStalls) {
     EXPECT_EQ(s.stats().refreshes, 0u);
 }
 
-// The bus timeline, the refresh schedule and every statistic of two devices agree.
-::testing::AssertionResult same_state(const Sdram& got, const Sdram& want) {
-    const SdramStats& x = want.stats();
-    const SdramStats& y = got.stats();
-    const std::pair<const char*, std::pair<uint64_t, uint64_t>> fields[] = {
-        {"busy_until", {got.busy_until(), want.busy_until()}},
-        {"next_refresh_cycle", {got.next_refresh_cycle(), want.next_refresh_cycle()}},
-        {"bursts", {y.bursts, x.bursts}},
-        {"row_hits", {y.row_hits, x.row_hits}},
-        {"row_idle", {y.row_idle, x.row_idle}},
-        {"row_conflicts", {y.row_conflicts, x.row_conflicts}},
-        {"refreshes", {y.refreshes, x.refreshes}},
-        {"refresh_cycles", {y.refresh_cycles, x.refresh_cycles}},
-        {"data_cycles", {y.data_cycles, x.data_cycles}},
-        {"busy_cycles", {y.busy_cycles, x.busy_cycles}},
-    };
-    for (const auto& [name, values] : fields) {
-        if (values.first != values.second) {
-            return ::testing::AssertionFailure()
-                   << name << " " << values.first << " != " << values.second;
-        }
-    }
-    return ::testing::AssertionSuccess();
-}
-
 // time_burst() is access() without the per-burst record: the same span and the same state
 // after every call, through row hits, idle banks, conflicts, row-crossing bursts and
 // refreshes, on the shift path and the division path.
@@ -232,7 +207,7 @@ TEST(SdramTimeBurst, IsAccessWithoutTheRecord) {
             const SdramSpan s = span_only.time_burst(cycle, offset, bytes, is_read);
             ASSERT_EQ(s.start_cycle, b.start_cycle) << i;
             ASSERT_EQ(s.end_cycle, b.end_cycle) << i;
-            ASSERT_TRUE(same_state(span_only, with_record)) << i;
+            ASSERT_TRUE(testing::same_sdram_state(span_only, with_record)) << i;
             hits = with_record.stats().row_hits;
             conflicts = with_record.stats().row_conflicts;
             refreshes = with_record.stats().refreshes;
@@ -288,7 +263,7 @@ TEST(SdramTimeRun, IsTimeBurstChunkByChunk) {
                 ASSERT_EQ(run.bursts, expected.bursts) << burst << " " << i;
                 ASSERT_EQ(run.busy_cycles, expected.busy_cycles) << burst << " " << i;
                 ASSERT_EQ(run.max_latency_cycles, expected.max_latency_cycles) << burst << " " << i;
-                ASSERT_TRUE(same_state(by_run, by_chunk)) << burst << " " << i;
+                ASSERT_TRUE(testing::same_sdram_state(by_run, by_chunk)) << burst << " " << i;
             }
             EXPECT_GT(by_run.stats().refreshes, 100u);
             EXPECT_GT(by_run.stats().row_conflicts, 100u);
