@@ -4,10 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdint>
-#include <utility>
-
 #include "models/sdram/sdram.h"
+#include "tests/support/same_fields.h"
 
 namespace dm642::testing {
 
@@ -16,25 +14,18 @@ namespace dm642::testing {
 inline ::testing::AssertionResult same_sdram_state(const Sdram& got, const Sdram& want) {
     const SdramStats& x = want.stats();
     const SdramStats& y = got.stats();
-    const std::pair<const char*, std::pair<uint64_t, uint64_t>> fields[] = {
-        {"busy_until", {got.busy_until(), want.busy_until()}},
-        {"next_refresh_cycle", {got.next_refresh_cycle(), want.next_refresh_cycle()}},
-        {"bursts", {y.bursts, x.bursts}},
-        {"row_hits", {y.row_hits, x.row_hits}},
-        {"row_idle", {y.row_idle, x.row_idle}},
-        {"row_conflicts", {y.row_conflicts, x.row_conflicts}},
-        {"refreshes", {y.refreshes, x.refreshes}},
-        {"refresh_cycles", {y.refresh_cycles, x.refresh_cycles}},
-        {"data_cycles", {y.data_cycles, x.data_cycles}},
-        {"busy_cycles", {y.busy_cycles, x.busy_cycles}},
-    };
-    for (const auto& [name, values] : fields) {
-        if (values.first != values.second) {
-            return ::testing::AssertionFailure()
-                   << name << " " << values.first << " != " << values.second;
-        }
-    }
-    return ::testing::AssertionSuccess();
+    return same_fields({
+        {"busy_until", got.busy_until(), want.busy_until()},
+        {"next_refresh_cycle", got.next_refresh_cycle(), want.next_refresh_cycle()},
+        {"bursts", y.bursts, x.bursts},
+        {"row_hits", y.row_hits, x.row_hits},
+        {"row_idle", y.row_idle, x.row_idle},
+        {"row_conflicts", y.row_conflicts, x.row_conflicts},
+        {"refreshes", y.refreshes, x.refreshes},
+        {"refresh_cycles", y.refresh_cycles, x.refresh_cycles},
+        {"data_cycles", y.data_cycles, x.data_cycles},
+        {"busy_cycles", y.busy_cycles, x.busy_cycles},
+    });
 }
 
 }  // namespace dm642::testing

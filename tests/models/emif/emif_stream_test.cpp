@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/support/emif_formula.h"
+#include "tests/support/same_fields.h"
 #include "tests/support/sdram_state.h"
 #include "tests/support/thread_runner.h"
 
@@ -291,6 +292,20 @@ TEST(EmifArbitration, CpuAccessDuringStreamWaitsForOneBurst) {
     EXPECT_EQ(emif.stats(MasterKind::kEdma).bytes_read, 64u * 1024);
 }
 
+// Two ways of serving the same accesses left one master's statistics alike.
+::testing::AssertionResult same_master_stats(const EmifMasterStats& got,
+                                             const EmifMasterStats& want) {
+    return testing::same_fields({
+        {"bursts", got.bursts, want.bursts},
+        {"bytes_read", got.bytes_read, want.bytes_read},
+        {"bytes_written", got.bytes_written, want.bytes_written},
+        {"busy_cycles", got.busy_cycles, want.busy_cycles},
+        {"latency_sum_cycles", got.latency_sum_cycles, want.latency_sum_cycles},
+        {"latency_max_cycles", got.latency_max_cycles, want.latency_max_cycles},
+        {"errors", got.errors, want.errors},
+    });
+}
+
 // The firmware sends back-to-back L2 line fills of adjacent lines as one read. That is exact
 // only if the EMIF times one access of N lines like N accesses issued back to back (each
 // arriving at the previous one's end): the same end, bursts, row hits/misses and refreshes.
@@ -324,13 +339,8 @@ TEST(EmifTransport, AdjacentLinesInOneReadTimeLikeBackToBackReads) {
     sc_core::sc_start();
     EXPECT_GT(split_delay, sc_core::SC_ZERO_TIME);
     EXPECT_EQ(split_delay, merged_delay);
-    const EmifMasterStats& a = split.stats(MasterKind::kCpu);
-    const EmifMasterStats& b = merged.stats(MasterKind::kCpu);
-    EXPECT_EQ(a.bursts, kLines * kLine / cfg.burst_bytes);
-    EXPECT_EQ(a.bursts, b.bursts);
-    EXPECT_EQ(a.busy_cycles, b.busy_cycles);
-    EXPECT_EQ(a.latency_sum_cycles, b.latency_sum_cycles);
-    EXPECT_EQ(a.latency_max_cycles, b.latency_max_cycles);
+    EXPECT_EQ(split.stats(MasterKind::kCpu).bursts, kLines * kLine / cfg.burst_bytes);
+    EXPECT_TRUE(same_master_stats(merged.stats(MasterKind::kCpu), split.stats(MasterKind::kCpu)));
     const SdramStats& sa = split.sdram().stats();
     EXPECT_GE(sa.refreshes, 1u);
     EXPECT_GE(sa.row_idle + sa.row_conflicts, 2u) << "the lines open a second row";
@@ -379,15 +389,9 @@ TEST(EmifTimeAccess, IsTransportWithoutTheData) {
     });
     sc_core::sc_start();
     EXPECT_EQ(mismatches, 0);
-    const EmifMasterStats& a = with_data.stats(MasterKind::kL2Cache);
-    const EmifMasterStats& b = timing_only.stats(MasterKind::kL2Cache);
-    EXPECT_GT(a.bytes_written, 0u);
-    EXPECT_EQ(a.bursts, b.bursts);
-    EXPECT_EQ(a.bytes_read, b.bytes_read);
-    EXPECT_EQ(a.bytes_written, b.bytes_written);
-    EXPECT_EQ(a.busy_cycles, b.busy_cycles);
-    EXPECT_EQ(a.latency_sum_cycles, b.latency_sum_cycles);
-    EXPECT_EQ(a.latency_max_cycles, b.latency_max_cycles);
+    EXPECT_GT(with_data.stats(MasterKind::kL2Cache).bytes_written, 0u);
+    EXPECT_TRUE(same_master_stats(timing_only.stats(MasterKind::kL2Cache),
+                                  with_data.stats(MasterKind::kL2Cache)));
     EXPECT_GT(with_data.sdram().stats().refreshes, 10u);
     EXPECT_GT(with_data.sdram().stats().row_conflicts, 100u);
     EXPECT_TRUE(testing::same_sdram_state(timing_only.sdram(), with_data.sdram()));
