@@ -589,8 +589,7 @@ void VideoPort::fifo_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& d
     advance(pixel_clock_.cycle_at(t), false);
     const auto which = static_cast<VpFifo>(offset / 8);
     Fifo& f = fifos_[offset / 8];
-    for (const FillObserver& observer : fill_observers_)
-        observer(which, t, static_cast<uint32_t>(f.data.size()));
+    const auto level_before = static_cast<uint32_t>(f.data.size());
     f.awaiting_service = false;  // service of the previous event begins
     const size_t want = tx.get_data_length();
     const size_t take = std::min(want, f.data.size());
@@ -604,7 +603,7 @@ void VideoPort::fifo_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& d
         stats_.underflow_bytes += want - take;
     }
     for (const FillObserver& observer : fill_observers_)
-        observer(which, t, static_cast<uint32_t>(f.data.size()));
+        observer(which, t, level_before, static_cast<uint32_t>(f.data.size()));
     tx.set_response_status(tlm::TLM_OK_RESPONSE);
     reschedule_after_read(static_cast<unsigned>(offset / 8), t);
 }

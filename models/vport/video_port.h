@@ -141,10 +141,10 @@ public:
     void fifo_transport(tlm::tlm_generic_payload& tx, sc_core::sc_time& delay);
 
     // --- Observers for checkers and traces.
-    // Called with a FIFO's level just before and just after each EDMA read (the peaks and
-    // troughs of the saw-tooth), at the read's time; for FIFO-fill counter tracks.
-    using FillObserver =
-        std::function<void(VpFifo fifo, const sc_core::sc_time& t, uint32_t level)>;
+    // Called once per EDMA read, at the read's time, with the FIFO's level just before and
+    // just after it (the peak and trough of the saw-tooth); for FIFO-fill counter tracks.
+    using FillObserver = std::function<void(VpFifo fifo, const sc_core::sc_time& t,
+                                            uint32_t level_before, uint32_t level_after)>;
     // Several observers may listen (timeline, waves, report plots), called in the order added.
     void add_fill_observer(FillObserver observer) {
         fill_observers_.push_back(std::move(observer));

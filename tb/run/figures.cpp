@@ -129,7 +129,7 @@ std::string fifo_fill_body(const FifoFillLog& fills) {
     std::vector<uint32_t> capacities;
     for (size_t s = 0; s < fills.series().size(); ++s) {
         const FifoFillLog::Series& series = fills.series()[s];
-        if (series.samples == 0)
+        if (series.reads == 0)
             continue;
         const size_t bins = series.peak.size();
         const size_t group = std::max<size_t>(1, (bins + kMaxPlotPoints - 1) / kMaxPlotPoints);
@@ -200,8 +200,9 @@ void FifoFillLog::attach(Board& board, unsigned ports) {
     }
     for (unsigned p = 0; p < ports; ++p) {
         board.vport(p).add_fill_observer(
-            [this, p](VpFifo fifo, const sc_core::sc_time& t, uint32_t level) {
-                record(p, static_cast<unsigned>(fifo), t, level);
+            // The level before the read is the bin's candidate peak; the one after it is lower.
+            [this, p](VpFifo fifo, const sc_core::sc_time& t, uint32_t level_before, uint32_t) {
+                record(p, static_cast<unsigned>(fifo), t, level_before);
             });
     }
 }
@@ -218,7 +219,7 @@ void FifoFillLog::record(unsigned port, unsigned fifo, const sc_core::sc_time& t
         s.peak.resize(bin + 1, kNoSample);
     if (s.peak[bin] == kNoSample || level > s.peak[bin])
         s.peak[bin] = level;
-    ++s.samples;
+    ++s.reads;
 }
 
 cv::Mat colour_disparity(const cv::Mat& disparity, int max_disparity) {

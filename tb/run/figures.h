@@ -35,7 +35,7 @@ public:
         unsigned fifo = 0;  // 0 = Y, 1 = Cb, 2 = Cr
         uint32_t capacity = 0;
         std::vector<uint32_t> peak;  // per bin; kNoSample where the bin had no sample
-        uint64_t samples = 0;
+        uint64_t reads = 0;          // EDMA reads recorded
     };
     const std::vector<Series>& series() const { return series_; }
 

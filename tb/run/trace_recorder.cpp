@@ -80,8 +80,8 @@ TraceRecorder::TraceRecorder(Board& board, const RangingFirmware& firmware, cons
     board.edma().add_tr_observer([this](const EdmaTrRecord& r) { on_tr(r); });
     for (unsigned p = 0; p < Board::kVideoPorts; ++p) {
         board.vport(p).add_fill_observer(
-            [this, p](VpFifo fifo, const sc_core::sc_time& t, uint32_t level) {
-                on_fill(p, static_cast<unsigned>(fifo), t, level);
+            [this, p](VpFifo fifo, const sc_core::sc_time& t, uint32_t before, uint32_t after) {
+                on_fill(p, static_cast<unsigned>(fifo), t, before, after);
             });
     }
 }
@@ -124,13 +124,15 @@ void TraceRecorder::on_span(const ExecContext& ctx, const sc_core::sc_time& begi
 }
 
 void TraceRecorder::on_fill(unsigned port, unsigned component, const sc_core::sc_time& t,
-                            uint32_t level) {
+                            uint32_t level_before, uint32_t level_after) {
     if (port >= port_fifo_.size() || component >= 3 || port_fifo_[port][component] < 0)
         return;
     if (!in_window(to_ps(t)))
         return;
     const auto fifo = static_cast<size_t>(port_fifo_[port][component]);
-    pending_[fifo].samples.push_back({static_cast<uint32_t>(fifo), to_ps(t), level});
+    const uint64_t ps = to_ps(t);
+    pending_[fifo].samples.push_back({static_cast<uint32_t>(fifo), ps, level_before});
+    pending_[fifo].samples.push_back({static_cast<uint32_t>(fifo), ps, level_after});
 }
 
 void TraceRecorder::flush_fill(size_t fifo, bool coalesce) {

@@ -57,7 +57,8 @@ private:
     void on_span(const ExecContext& ctx, const sc_core::sc_time& begin,
                  const sc_core::sc_time& end);
     void on_tr(const EdmaTrRecord& r);
-    void on_fill(unsigned port, unsigned component, const sc_core::sc_time& t, uint32_t level);
+    void on_fill(unsigned port, unsigned component, const sc_core::sc_time& t,
+                 uint32_t level_before, uint32_t level_after);
     void flush_fill(size_t fifo, bool coalesce);
     uint32_t label_index(const std::string& label);
     void sync_contexts();

@@ -532,8 +532,9 @@ TEST(Firmware, RunningBurstsAheadChangesNothingButTheNumberOfWaits) {
             std::ostringstream fills;
             for (unsigned p = 0; p < 2; ++p) {
                 b.board->vport(p).add_fill_observer([&fills, p](VpFifo f, const sc_core::sc_time& t,
-                                                                uint32_t level) {
-                    fills << p << static_cast<int>(f) << ' ' << t.value() << ' ' << level << '\n';
+                                                                uint32_t before, uint32_t after) {
+                    fills << p << static_cast<int>(f) << ' ' << t.value() << ' ' << before << ' '
+                          << after << '\n';
                 });
             }
             b.run(4);

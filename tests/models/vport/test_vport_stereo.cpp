@@ -127,9 +127,9 @@ TEST(VportStereoBench, HundredStereoFramesLandBitExactWithoutOverrun) {
     test::EdmaStandIn edma1("edma1", vp1, latency, true);
 
     uint32_t max_level_at_reads = 0;
-    vp0.set_fill_observer([&](VpFifo f, const sc_core::sc_time&, uint32_t level) {
+    vp0.set_fill_observer([&](VpFifo f, const sc_core::sc_time&, uint32_t level_before, uint32_t) {
         if (f == VpFifo::kY)
-            max_level_at_reads = std::max(max_level_at_reads, level);
+            max_level_at_reads = std::max(max_level_at_reads, level_before);
     });
 
     sc_core::sc_start();
