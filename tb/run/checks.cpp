@@ -15,15 +15,19 @@ double ms(const sc_core::sc_time& t) {
 CheckResult check_budget(const RunObservations& obs) {
     CheckResult c{"budget", true, true, "", {}};
     uint64_t over = 0;
+    FailureLines lines(c.failures, c.name);
     for (const FrameResult& f : obs.frames) {
         if (f.ranging_ms > obs.budget_ms) {
             ++over;
-            c.failures.push_back(fmt::format(
-                "budget: firmware frame {} took {:.3f} ms > {:.3f} ms budget (ranging "
-                "{:.3f}..{:.3f} ms)",
-                f.index, f.ranging_ms, obs.budget_ms, ms(f.start_time), ms(f.end_time)));
+            lines.add([&] {
+                return fmt::format(
+                    "budget: firmware frame {} took {:.3f} ms > {:.3f} ms budget (ranging "
+                    "{:.3f}..{:.3f} ms)",
+                    f.index, f.ranging_ms, obs.budget_ms, ms(f.start_time), ms(f.end_time));
+            });
         }
     }
+    lines.close("frames over the budget");
     if (obs.frames.empty()) {
         // A run that ranged nothing has shown no frame within the budget: every pair dropped,
         // or the firmware never finished one. Passing vacuously would exit 0 on a dead system.
@@ -67,13 +71,17 @@ CheckResult check_drops(const RunObservations& obs) {
                                  obs.frames_dropped);
     if (!c.pass) {
         // Name where the skips happened: the frame after each gap.
+        FailureLines lines(c.failures, c.name);
         for (const FrameResult& f : obs.frames) {
             if (f.dropped_before > 0)
-                c.failures.push_back(
-                    fmt::format("frames_dropped: firmware skipped {} pair(s) before frame {} "
-                                "(started {:.3f} ms)",
-                                f.dropped_before, f.index, ms(f.start_time)));
+                lines.add([&] {
+                    return fmt::format(
+                        "frames_dropped: firmware skipped {} pair(s) before frame {} "
+                        "(started {:.3f} ms)",
+                        f.dropped_before, f.index, ms(f.start_time));
+                });
         }
+        lines.close("gaps");
         c.failures.push_back(fmt::format("frames_dropped: {} in total > {} allowed",
                                          obs.frames_dropped, *obs.max_drops));
     }
@@ -85,16 +93,25 @@ CheckResult check_races(const RunObservations& obs) {
     c.pass = obs.races.size() <= obs.max_races;
     c.detail = fmt::format("{} buffer races (allowed {})", obs.races.size(), obs.max_races);
     if (!c.pass) {
+        FailureLines lines(c.failures, c.name);
         for (const BufferRace& r : obs.races)
-            c.failures.push_back(
-                fmt::format("buffer_races: EDMA channel {} wrote camera {} buffer {} while the "
-                            "task owned it, at {:.6f} ms",
-                            r.channel, r.camera, r.buffer, ms(r.time)));
+            lines.add([&] {
+                return fmt::format(
+                    "buffer_races: EDMA channel {} wrote camera {} buffer {} while the task "
+                    "owned it, at {:.6f} ms",
+                    r.channel, r.camera, r.buffer, ms(r.time));
+            });
+        lines.close("races");
     }
     return c;
 }
 
 }  // namespace
+
+void FailureLines::close(const std::string& what) {
+    if (omitted_ > 0)
+        lines_.push_back(fmt::format("{}: {} more {} not listed", check_, omitted_, what));
+}
 
 std::vector<std::optional<double>> range_errors_pct(const RunObservations& obs) {
     std::vector<std::optional<double>> out(obs.frames.size());

@@ -71,8 +71,40 @@ struct CheckResult {
     // false: the run's fidelity cannot see what the check looks for (run.fidelity=field and
     // fifo_overruns); such a check passes and says so in `detail`
     bool evaluated = true;
-    std::string detail;                 // one line for report.json
-    std::vector<std::string> failures;  // one line per failure: component and time
+    std::string detail;  // one line for report.json, with the totals
+    // One line per failure, naming component and time: the first kMaxFailureLines of the
+    // check, then one line counting the rest.
+    std::vector<std::string> failures;
+};
+
+// A long failing run lists a bounded number of failures per check, so report.json and the
+// memory that builds it do not grow with the run (1 600 default frames had 128 302 buffer
+// races: 15.8 MB of report.json and ~100 MB more peak memory, for lines nobody reads).
+constexpr size_t kMaxFailureLines = 50;
+
+// Collects a check's failure lines up to kMaxFailureLines; the lines beyond are counted,
+// not formatted, and close() adds "<check>: N more not listed (<what>)".
+class FailureLines {
+public:
+    FailureLines(std::vector<std::string>& lines, std::string check)
+        : lines_(lines), check_(std::move(check)) {}
+    template <class MakeLine>
+    void add(MakeLine&& make_line) {
+        if (shown_ < kMaxFailureLines) {
+            lines_.push_back(make_line());
+            ++shown_;
+        } else {
+            ++omitted_;
+        }
+    }
+    void close(const std::string& what);
+    uint64_t omitted() const { return omitted_; }
+
+private:
+    std::vector<std::string>& lines_;
+    std::string check_;
+    size_t shown_ = 0;
+    uint64_t omitted_ = 0;
 };
 
 // Relative error (%) of each frame's distance against the truth; none where either is missing.

@@ -16,7 +16,7 @@ using Kind = VideoIncident::Kind;
 
 // The failure list of report.json stays readable on a stream full of bit errors; the
 // counts in `detail` and the faults section keep the totals.
-constexpr size_t kMaxFailuresPerKind = 50;
+constexpr size_t kMaxFailuresPerKind = kMaxFailureLines;
 constexpr size_t kMaxDetectedPerFault = 20;
 constexpr size_t kMaxIncidentsInJson = 200;
 // An effect of a window fault is looked for until this long after the window closed: a

@@ -320,13 +320,14 @@ int run_scenario(const RunOptions& options) {
     for (const CheckResult& c : checks) {
         if (!c.pass) {
             exit_code = 1;
-            // The first few occurrences name component and time; report.json keeps them all.
+            // The first few occurrences name component and time; report.json lists more
+            // (kMaxFailureLines per check) and the detail has the totals.
             constexpr size_t kShown = 3;
             for (size_t i = 0; i < c.failures.size() && i < kShown; ++i)
                 std::cerr << "dm642tb: FAIL " << c.failures[i] << "\n";
             if (c.failures.size() > kShown) {
-                std::cerr << "dm642tb: FAIL " << c.name << ": " << c.failures.size() - kShown
-                          << " more (report.json checks[].failures)\n";
+                std::cerr << "dm642tb: FAIL " << c.name << ": " << c.detail
+                          << "; more in report.json checks[].failures\n";
             }
         }
     }
