@@ -162,8 +162,15 @@ void RangingFirmware::on_tr(const EdmaTrRecord& r) {
     }
     const uint64_t field = probe_fields_[r.channel];
     const auto slot = static_cast<unsigned>(field % fifo->buffers.size());
-    if (owned_[cam] == static_cast<int>(slot) || (r.final && owned_while_field_arrived(cam, slot)))
-        races_.push_back({cam, slot, r.channel, r.end_time});
+    if (owned_[cam] == static_cast<int>(slot) ||
+        (r.final && owned_while_field_arrived(cam, slot))) {
+        const BufferRace race{cam, slot, r.channel, r.end_time};
+        ++race_count_;
+        if (races_.size() < kKeptRaces)
+            races_.push_back(race);
+        for (const auto& observer : race_observers_)
+            observer(race);
+    }
     if (!r.final)
         return;
     ++probe_fields_[r.channel];

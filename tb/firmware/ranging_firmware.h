@@ -140,7 +140,15 @@ public:
     uint64_t frames_published() const { return published_; }
     uint64_t frames_dropped() const { return dropped_; }
     uint64_t fields_completed(unsigned camera) const { return fields_done_[camera]; }
+    // Buffer races: the first kKeptRaces in full and the count of all, so an overloaded run
+    // that races on every TR (80 a frame on a long traces/default run) keeps flat memory.
+    static constexpr size_t kKeptRaces = 1024;
     const std::vector<BufferRace>& buffer_races() const { return races_; }
+    uint64_t buffer_race_count() const { return race_count_; }
+    // Called with each race as it is found (the trace keeps those inside its window).
+    void add_race_observer(std::function<void(const BufferRace&)> observer) {
+        race_observers_.push_back(std::move(observer));
+    }
     const std::vector<OwnershipInterval>& ownership() const { return ownership_; }
     bool init_done() const { return init_done_; }
     uint64_t init_bus_errors() const { return init_bus_errors_; }
@@ -211,6 +219,8 @@ private:
     // Ownership: ring slot owned per camera (-1 none).
     std::array<int, kCameras> owned_{-1, -1};
     std::vector<BufferRace> races_;
+    uint64_t race_count_ = 0;
+    std::vector<std::function<void(const BufferRace&)>> race_observers_;
     std::vector<OwnershipInterval> ownership_;
     uint64_t published_ = 0;
     uint64_t dropped_ = 0;

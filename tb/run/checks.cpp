@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace dm642 {
@@ -90,8 +91,8 @@ CheckResult check_drops(const RunObservations& obs) {
 
 CheckResult check_races(const RunObservations& obs) {
     CheckResult c{"buffer_races", true, true, "", {}};
-    c.pass = obs.races.size() <= obs.max_races;
-    c.detail = fmt::format("{} buffer races (allowed {})", obs.races.size(), obs.max_races);
+    c.pass = obs.race_count <= obs.max_races;
+    c.detail = fmt::format("{} buffer races (allowed {})", obs.race_count, obs.max_races);
     if (!c.pass) {
         FailureLines lines(c.failures, c.name);
         for (const BufferRace& r : obs.races)
@@ -101,6 +102,7 @@ CheckResult check_races(const RunObservations& obs) {
                     "owned it, at {:.6f} ms",
                     r.channel, r.camera, r.buffer, ms(r.time));
             });
+        lines.count_more(obs.race_count - std::min<uint64_t>(obs.race_count, obs.races.size()));
         lines.close("races");
     }
     return c;

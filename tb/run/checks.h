@@ -51,7 +51,8 @@ struct RunObservations {
     std::vector<FifoOverrun> overruns;
     bool fifo_levels_modelled = true;  // false at run.fidelity=field
     uint64_t frames_dropped = 0;
-    std::vector<BufferRace> races;
+    std::vector<BufferRace> races;  // the first ones (RangingFirmware::kKeptRaces)
+    uint64_t race_count = 0;        // all of them
     // Per frame (same order as frames): the ground-truth distance, when the scenario has one.
     std::vector<std::optional<double>> truth_cm;
     // Per frame: another measurement of the same distance (ground_truth.reference_cm).
@@ -97,6 +98,8 @@ public:
             ++omitted_;
         }
     }
+    // Failures that have no line to offer (counted elsewhere, e.g. races kept only as a count).
+    void count_more(uint64_t n) { omitted_ += n; }
     void close(const std::string& what);
     uint64_t omitted() const { return omitted_; }
 

@@ -121,10 +121,10 @@ std::string frame_time_body(const FigureInputs& in, const RunObservations& obs) 
 }
 
 std::string fifo_fill_body(const FifoFillLog& fills) {
-    std::string b =
-        "set title \"Video-port FIFO fill over time (peak per 0.5 ms bin)\"\n"
-        "set xlabel \"simulated time (ms)\"\nset ylabel \"bytes\"\nset grid\n"
-        "set key outside right top\nset yrange [0:*]\n";
+    std::string b = fmt::format(
+        "set title \"Video-port FIFO fill over time (peak per {:g} ms bin)\"\n", fills.bin_ms());
+    b += "set xlabel \"simulated time (ms)\"\nset ylabel \"bytes\"\nset grid\n"
+         "set key outside right top\nset yrange [0:*]\n";
     std::string plots;
     std::vector<uint32_t> capacities;
     for (size_t s = 0; s < fills.series().size(); ++s) {
@@ -144,8 +144,8 @@ std::string fifo_fill_body(const FifoFillLog& fills) {
                 }
             }
             if (any)
-                b += fmt::format("{:.3f} {}\n",
-                                 static_cast<double>(g * group) * FifoFillLog::kBinMs, peak);
+                b += fmt::format("{:.3f} {}\n", static_cast<double>(g * group) * fills.bin_ms(),
+                                 peak);
         }
         b += "EOD\n";
         plots += fmt::format("{}$s{} using 1:2 with lines lw 1.5 title \"VP{} {}\"",
@@ -196,7 +196,7 @@ void FifoFillLog::attach(Board& board, unsigned ports) {
     series_.clear();
     for (unsigned p = 0; p < ports; ++p) {
         for (unsigned f = 0; f < 3; ++f)
-            series_.push_back({p, f, board.vport(p).fifo_capacity(static_cast<VpFifo>(f)), {}, 0});
+            add_series(p, f, board.vport(p).fifo_capacity(static_cast<VpFifo>(f)));
     }
     for (unsigned p = 0; p < ports; ++p) {
         board.vport(p).add_fill_observer(
@@ -212,14 +212,28 @@ void FifoFillLog::record(unsigned port, unsigned fifo, const sc_core::sc_time& t
     if (index >= series_.size())
         return;
     Series& s = series_[index];
-    // Integer picoseconds: the same bin for the same time on every run and machine.
-    const uint64_t bin_ps = static_cast<uint64_t>(kBinMs * 1e9);
-    const auto bin = static_cast<size_t>(t.value() / bin_ps);
+    while (t.value() / bin_ps_ >= kMaxBins)
+        double_bin_width();
+    const auto bin = static_cast<size_t>(t.value() / bin_ps_);
     if (bin >= s.peak.size())
         s.peak.resize(bin + 1, kNoSample);
     if (s.peak[bin] == kNoSample || level > s.peak[bin])
         s.peak[bin] = level;
     ++s.reads;
+}
+
+void FifoFillLog::double_bin_width() {
+    for (Series& s : series_) {
+        std::vector<uint32_t>& p = s.peak;
+        for (size_t i = 0; i < p.size(); i += 2) {
+            uint32_t merged = p[i];
+            if (i + 1 < p.size() && p[i + 1] != kNoSample)
+                merged = merged == kNoSample ? p[i + 1] : std::max(merged, p[i + 1]);
+            p[i / 2] = merged;
+        }
+        p.resize((p.size() + 1) / 2);
+    }
+    bin_ps_ *= 2;
 }
 
 cv::Mat colour_disparity(const cv::Mat& disparity, int max_disparity) {

@@ -20,15 +20,23 @@ namespace dm642 {
 class Board;
 
 // Peak fill of every capture FIFO per time bin, from VideoPort fill observers (the level just
-// before and after each EDMA read, i.e. the saw-tooth's peaks and troughs). Binned as it
-// arrives so a long run holds a few bytes per bin, not every sample.
+// before each EDMA read, the saw-tooth's peak). Binned as it arrives, so a run holds a few
+// bytes per bin, not every sample; and at most kMaxBins bins per FIFO: when a run outgrows
+// them (32.768 s at the first width), adjacent bins merge and the width doubles, so memory
+// stays flat however long the run (the plot shows at most 2000 points per FIFO anyway).
 class FifoFillLog {
 public:
-    static constexpr double kBinMs = 0.5;
+    static constexpr double kFirstBinMs = 0.5;
+    static constexpr size_t kMaxBins = size_t{1} << 16;
     static constexpr uint32_t kNoSample = 0xFFFFFFFFu;
 
     // Listens to VP0..VP(ports-1), call before sc_start.
     void attach(Board& board, unsigned ports);
+    // One FIFO's series (attach() adds them all): record() finds port P's FIFO F at index
+    // P * 3 + F, so series go in that order.
+    void add_series(unsigned port, unsigned fifo, uint32_t capacity) {
+        series_.push_back({port, fifo, capacity, {}, 0});
+    }
 
     struct Series {
         unsigned port = 0;
@@ -38,11 +46,17 @@ public:
         uint64_t reads = 0;          // EDMA reads recorded
     };
     const std::vector<Series>& series() const { return series_; }
+    // Width of every series' bins now: kFirstBinMs times a power of two.
+    double bin_ms() const { return static_cast<double>(bin_ps_) / 1e9; }
 
     void record(unsigned port, unsigned fifo, const sc_core::sc_time& t, uint32_t level);
 
 private:
+    void double_bin_width();
+
     std::vector<Series> series_;
+    // Integer picoseconds: the same bin for the same time on every run and machine.
+    uint64_t bin_ps_ = static_cast<uint64_t>(kFirstBinMs * 1e9);
 };
 
 struct FigureInputs {

@@ -93,7 +93,7 @@ nlohmann::json make_report_json(const RunObservations& obs, const std::vector<Ch
                     {"fifo_overruns", obs.overruns.size()},
                     {"max_fifo_fill_bytes", optional_json(totals.max_fifo_fill_bytes)},
                     {"frames_dropped", obs.frames_dropped},
-                    {"buffer_races", obs.races.size()},
+                    {"buffer_races", obs.race_count},
                     {"range_error_pct", optional_json(mean_error)},
                     {"reference_error_pct", optional_json(reference_error)},
                     {"disparity_accuracy", disparity_accuracy},

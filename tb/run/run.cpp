@@ -269,6 +269,7 @@ int run_scenario(const RunOptions& options) {
     }
     obs.frames_dropped = firmware.frames_dropped();
     obs.races = firmware.buffer_races();
+    obs.race_count = firmware.buffer_race_count();
     for (const FrameResult& f : obs.frames) {
         // The left camera's field number is the sequence frame the pair shows (one captured
         // field per frame).

@@ -35,7 +35,7 @@ const char* kind_name(ContextKind kind) {
 
 }  // namespace
 
-TraceRecorder::TraceRecorder(Board& board, const RangingFirmware& firmware, const Config& config)
+TraceRecorder::TraceRecorder(Board& board, RangingFirmware& firmware, const Config& config)
     : board_(board), firmware_(firmware), enabled_(config.get_bool("run.trace")) {
     if (!enabled_)
         return;
@@ -78,6 +78,11 @@ TraceRecorder::TraceRecorder(Board& board, const RangingFirmware& firmware, cons
             data_.irqs.push_back({id, now_ps()});
     });
     board.edma().add_tr_observer([this](const EdmaTrRecord& r) { on_tr(r); });
+    // As they are found: the firmware keeps only the first races in full.
+    firmware.add_race_observer([this](const BufferRace& r) {
+        if (in_window(to_ps(r.time)))
+            data_.races.push_back({r.camera, r.buffer, r.channel, to_ps(r.time)});
+    });
     for (unsigned p = 0; p < Board::kVideoPorts; ++p) {
         board.vport(p).add_fill_observer(
             [this, p](VpFifo fifo, const sc_core::sc_time& t, uint32_t before, uint32_t after) {
@@ -190,10 +195,6 @@ void TraceRecorder::finish(const std::vector<FrameResult>& frames) {
         if (in_window(to_ps(o.begin)))
             data_.ownership.push_back(
                 {o.camera, o.buffer, to_ps(o.begin), std::min(to_ps(o.end), window_end_ps_)});
-    }
-    for (const BufferRace& r : firmware_.buffer_races()) {
-        if (in_window(to_ps(r.time)))
-            data_.races.push_back({r.camera, r.buffer, r.channel, to_ps(r.time)});
     }
 }
 

@@ -37,7 +37,7 @@ class TraceRecorder {
 public:
     // Reads run.trace (false: attaches nothing, writes nothing), run.trace_ms (the recorded
     // window from t = 0) and run.timeline_fill_us (the timeline's FIFO counter window).
-    TraceRecorder(Board& board, const RangingFirmware& firmware, const Config& config);
+    TraceRecorder(Board& board, RangingFirmware& firmware, const Config& config);
     TraceRecorder(const TraceRecorder&) = delete;
     TraceRecorder& operator=(const TraceRecorder&) = delete;
 

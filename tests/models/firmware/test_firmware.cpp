@@ -128,10 +128,11 @@ struct Bench {
             std::printf("[ race     ] camera %u buffer %u channel %u at %.3f ms\n", r.camera,
                         r.buffer, r.channel, r.time.to_seconds() * 1e3);
         }
-        std::printf("[ firmware ] published %llu dropped %llu races %zu debug reads %llu\n",
+        std::printf("[ firmware ] published %llu dropped %llu races %llu debug reads %llu\n",
                     static_cast<unsigned long long>(fw->frames_published()),
                     static_cast<unsigned long long>(fw->frames_dropped()),
-                    fw->buffer_races().size(), static_cast<unsigned long long>(fw->debug_reads()));
+                    static_cast<unsigned long long>(fw->buffer_race_count()),
+                    static_cast<unsigned long long>(fw->debug_reads()));
     }
 };
 
@@ -462,7 +463,7 @@ TEST(Firmware, RunningSlicesAheadChangesNothingButTheNumberOfWaits) {
             Bench b(4, 3, false, options, {}, run_ahead);
             b.run(4);
             std::ostringstream o;
-            o << serialize(b.results) << "races " << b.fw->buffer_races().size();
+            o << serialize(b.results) << "races " << b.fw->buffer_race_count();
             for (const MasterKind m :
                  {MasterKind::kL2Cache, MasterKind::kEdma, MasterKind::kTraffic}) {
                 const EmifMasterStats& st = b.board->emif().stats(m);
@@ -539,7 +540,7 @@ TEST(Firmware, RunningBurstsAheadChangesNothingButTheNumberOfWaits) {
             }
             b.run(4);
             std::ostringstream o;
-            o << serialize(b.results) << "races " << b.fw->buffer_races().size();
+            o << serialize(b.results) << "races " << b.fw->buffer_race_count();
             for (const MasterKind m :
                  {MasterKind::kL2Cache, MasterKind::kEdma, MasterKind::kTraffic}) {
                 const EmifMasterStats& st = b.board->emif().stats(m);
@@ -618,15 +619,25 @@ TEST(Firmware, BurstRunAheadStopsWhereTheCallersSimulationStops) {
 TEST(Firmware, AOneBufferRingIsCaughtAsABufferRace) {
     constexpr uint64_t kFrames = 4;
     Bench b(kFrames, 1, false);
+    std::vector<BufferRace> observed;
+    b.fw->add_race_observer([&observed](const BufferRace& r) { observed.push_back(r); });
     b.run(kFrames);
     const RangingFirmware& fw = *b.fw;
     ASSERT_FALSE(b.results.empty());
     ASSERT_FALSE(fw.buffer_races().empty());
     const BufferRace& first = fw.buffer_races().front();
-    std::printf("[ race     ] first: camera %u buffer %u channel %u at %.3f ms, %zu in all\n",
+    std::printf("[ race     ] first: camera %u buffer %u channel %u at %.3f ms, %llu in all\n",
                 first.camera, first.buffer, first.channel, first.time.to_seconds() * 1e3,
-                fw.buffer_races().size());
+                static_cast<unsigned long long>(fw.buffer_race_count()));
     EXPECT_EQ(first.buffer, 0u);
+    // The observer sees every race as it is found; the firmware keeps the first ones in full.
+    EXPECT_EQ(observed.size(), fw.buffer_race_count());
+    ASSERT_EQ(fw.buffer_races().size(),
+              std::min<size_t>(observed.size(), RangingFirmware::kKeptRaces));
+    for (size_t i = 0; i < fw.buffer_races().size(); ++i) {
+        EXPECT_EQ(fw.buffer_races()[i].time, observed[i].time);
+        EXPECT_EQ(fw.buffer_races()[i].channel, observed[i].channel);
+    }
     // Each race lies inside an ownership interval of its camera and buffer.
     for (const BufferRace& r : fw.buffer_races()) {
         bool inside = false;

@@ -91,6 +91,7 @@ const CheckResult& check_named(const std::vector<CheckResult>& checks, const std
 TEST(RaceCheck, ListsExactlyTheCapWithoutAClosingLine) {
     RunObservations obs = with_frames({12.0});
     obs.races.resize(kMaxFailureLines);
+    obs.race_count = kMaxFailureLines;
     const std::vector<CheckResult> checks = run_checks(obs);
     const CheckResult& races = check_named(checks, "buffer_races");
     EXPECT_FALSE(races.pass);
@@ -101,6 +102,7 @@ TEST(RaceCheck, ListsExactlyTheCapWithoutAClosingLine) {
 TEST(RaceCheck, CountsTheRacesBeyondTheCapInOneLine) {
     RunObservations obs = with_frames({12.0});
     obs.races.resize(kMaxFailureLines + 1000);
+    obs.race_count = kMaxFailureLines + 1000;
     obs.races.front() = {1, 2, 17, sc_core::sc_time(281.5, sc_core::SC_MS)};
     const std::vector<CheckResult> checks = run_checks(obs);
     const CheckResult& races = check_named(checks, "buffer_races");
@@ -110,6 +112,19 @@ TEST(RaceCheck, CountsTheRacesBeyondTheCapInOneLine) {
               "281.500000 ms");
     EXPECT_EQ(races.failures.back(), "buffer_races: 1000 more races not listed");
     EXPECT_EQ(races.detail, fmt::format("{} buffer races (allowed 0)", kMaxFailureLines + 1000));
+}
+
+TEST(RaceCheck, CountsTheRacesTheFirmwareKeptOnlyAsACount) {
+    RunObservations obs = with_frames({12.0});
+    obs.races.resize(kMaxFailureLines + 10);  // the records kept in full
+    obs.race_count = 5000;
+    const std::vector<CheckResult> checks = run_checks(obs);
+    const CheckResult& races = check_named(checks, "buffer_races");
+    EXPECT_FALSE(races.pass);
+    ASSERT_EQ(races.failures.size(), kMaxFailureLines + 1);
+    EXPECT_EQ(races.failures.back(),
+              fmt::format("buffer_races: {} more races not listed", 5000 - kMaxFailureLines));
+    EXPECT_EQ(races.detail, "5000 buffer races (allowed 0)");
 }
 
 TEST(DropCheck, KeepsTheTotalAfterTheListedGaps) {
