@@ -13,19 +13,13 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/test_images.h"
+
 namespace dm642 {
 namespace {
 
-cv::Mat load_grey(const std::string& rel) {
-    const std::string path = std::string(DM642_TEST_DATA) + "/" + rel;
-    cv::Mat img = cv::imread(path, cv::IMREAD_GRAYSCALE);
-    if (img.empty())
-        ADD_FAILURE() << "cannot read " << path;
-    return img;
-}
-
-const char* const kImages[] = {"middlebury2001/tsukuba/imL.png", "middlebury2001/venus/imL.png",
-                               "middlebury2006_third/aloe/view1.png"};
+using dm642::testing::load_test_grey;
+const auto& kImages = dm642::testing::kMiddleburyLeftViews;
 
 struct SizeSigma {
     int size;
@@ -121,7 +115,7 @@ TEST(GaussianBlur, BadArgumentsThrow) {
 // path, so the expectation on the count of differing pixels is reported, not assumed.
 TEST(GaussianBlur, WithinOneGreyLevelOfOpenCvOnRealImages) {
     for (const char* name : kImages) {
-        const cv::Mat src = load_grey(name);
+        const cv::Mat src = load_test_grey(name);
         ASSERT_FALSE(src.empty());
         for (const auto& ks : kKernels) {
             cv::Mat ours, ref, diff;
@@ -182,7 +176,7 @@ TEST(GaussianBlur, SaturatedAndFlatImagesStayFlat) {
 }
 
 TEST(GaussianBlur, InPlaceAndRoiAndTinyImages) {
-    const cv::Mat full = load_grey(kImages[0]);
+    const cv::Mat full = load_test_grey(kImages[0]);
     ASSERT_FALSE(full.empty());
     const GaussianKernel k = make_gaussian_kernel(7, 1.5);
     // A non-continuous ROI is processed as an image of its own (its own borders).
@@ -210,7 +204,7 @@ TEST(GaussianBlur, InPlaceAndRoiAndTinyImages) {
 }
 
 TEST(GaussianBlur, SizeOneIsIdentityAndLargeKernelsFollowOpenCv) {
-    const cv::Mat src = load_grey(kImages[1]);
+    const cv::Mat src = load_test_grey(kImages[1]);
     ASSERT_FALSE(src.empty());
     cv::Mat same;
     gaussian_blur(src, same, make_gaussian_kernel(1, 0.5));

@@ -12,29 +12,13 @@
 #include "kernels/matching.h"
 #include "kernels/pipeline.h"
 #include "kernels/postfilter.h"
+#include "tests/support/test_images.h"
 
 namespace dm642 {
 namespace {
 
-cv::Mat random_image(int w, int h, int max_value, uint32_t seed) {
-    std::mt19937 rng(seed);
-    std::uniform_int_distribution<int> dist(0, max_value);
-    cv::Mat m(h, w, CV_8UC1);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x)
-            m.at<uint8_t>(y, x) = static_cast<uint8_t>(dist(rng));
-    return m;
-}
-
-cv::Mat random_mask(int w, int h, double share, uint32_t seed) {
-    std::mt19937 rng(seed);
-    std::bernoulli_distribution on(share);
-    cv::Mat m(h, w, CV_8UC1);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x)
-            m.at<uint8_t>(y, x) = on(rng) ? 255 : 0;
-    return m;
-}
+using dm642::testing::random_image;
+using dm642::testing::random_mask;
 
 // Exact equality, kNoDisparity included (both maps are written by the same decision code, so
 // identical integer costs must give bit-identical floats).
@@ -163,8 +147,8 @@ TEST(Matching, BothViewsEqualSeparateSearchesAcrossParameters) {
                           {101, 27, 5, 2, 64, 40, true, 0.7}};
     uint32_t seed = 20;
     for (const Case& c : cases) {
-        SCOPED_TRACE(testing::Message() << c.w << "x" << c.h << " window " << c.window << " "
-                                        << c.min_d << ".." << c.max_d);
+        SCOPED_TRACE(::testing::Message() << c.w << "x" << c.h << " window " << c.window << " "
+                                          << c.min_d << ".." << c.max_d);
         // Values 0..(32767 / window^2) keep the sums in 15 bits.
         const int top = std::min(255, 32767 / (c.window * c.window));
         const cv::Mat l = random_image(c.w, c.h, top, seed++);

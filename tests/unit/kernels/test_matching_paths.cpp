@@ -13,29 +13,13 @@
 #include "kernels/matching.h"
 #include "kernels/pipeline.h"
 #include "kernels/stereo_eval.h"
+#include "tests/support/test_images.h"
 
 namespace dm642 {
 namespace {
 
-cv::Mat random_image(int w, int h, int max_value, uint32_t seed) {
-    std::mt19937 rng(seed);
-    std::uniform_int_distribution<int> dist(0, max_value);
-    cv::Mat m(h, w, CV_8UC1);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x)
-            m.at<uint8_t>(y, x) = static_cast<uint8_t>(dist(rng));
-    return m;
-}
-
-cv::Mat random_mask(int w, int h, double share, uint32_t seed) {
-    std::mt19937 rng(seed);
-    std::bernoulli_distribution on(share);
-    cv::Mat m(h, w, CV_8UC1);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x)
-            m.at<uint8_t>(y, x) = on(rng) ? 255 : 0;
-    return m;
-}
+using dm642::testing::random_image;
+using dm642::testing::random_mask;
 
 // Bitwise, so that -0.0f against 0.0f or any other float difference shows.
 int differing_pixels(const cv::Mat& a, const cv::Mat& b) {

@@ -11,19 +11,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "tests/support/test_images.h"
+
 namespace dm642 {
 namespace {
 
-cv::Mat load_grey(const std::string& rel) {
-    const std::string path = std::string(DM642_TEST_DATA) + "/" + rel;
-    cv::Mat img = cv::imread(path, cv::IMREAD_GRAYSCALE);
-    if (img.empty())
-        ADD_FAILURE() << "cannot read " << path;
-    return img;
-}
-
-const char* const kImages[] = {"middlebury2001/tsukuba/imL.png", "middlebury2001/venus/imL.png",
-                               "middlebury2006_third/aloe/view1.png"};
+using dm642::testing::load_test_grey;
+const auto& kImages = dm642::testing::kMiddleburyLeftViews;
 
 cv::Mat random_image(int rows, int cols, uint64_t seed) {
     cv::RNG rng(seed);
@@ -49,7 +43,7 @@ void expect_classic_matches_opencv(const cv::Mat& src, const std::string& what) 
 
 TEST(SobelClassic, BitExactWithOpenCvOnRealImages) {
     for (const char* name : kImages) {
-        const cv::Mat src = load_grey(name);
+        const cv::Mat src = load_test_grey(name);
         ASSERT_FALSE(src.empty());
         expect_classic_matches_opencv(src, name);
     }
@@ -191,7 +185,7 @@ TEST(Sobel8Dir, EqualsMaxOfEightFilter2DCorrelations) {
         expect_8dir_matches_filter2d(random_image(s.height, s.width, seed++),
                                      "random " + std::to_string(s.width));
     }
-    const cv::Mat real = load_grey(kImages[0]);
+    const cv::Mat real = load_test_grey(kImages[0]);
     ASSERT_FALSE(real.empty());
     expect_8dir_matches_filter2d(real, kImages[0]);
 }
