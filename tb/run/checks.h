@@ -84,7 +84,7 @@ struct CheckResult {
 constexpr size_t kMaxFailureLines = 50;
 
 // Collects a check's failure lines up to kMaxFailureLines; the lines beyond are counted,
-// not formatted, and close() adds "<check>: N more not listed (<what>)".
+// not formatted, and close() adds "<check>: N more <what> not listed".
 class FailureLines {
 public:
     FailureLines(std::vector<std::string>& lines, std::string check)
@@ -101,7 +101,6 @@ public:
     // Failures that have no line to offer (counted elsewhere, e.g. races kept only as a count).
     void count_more(uint64_t n) { omitted_ += n; }
     void close(const std::string& what);
-    uint64_t omitted() const { return omitted_; }
 
 private:
     std::vector<std::string>& lines_;
