@@ -70,17 +70,33 @@ std::string run_gnuplot(const std::string& script, const fs::path& script_path) 
     return error;
 }
 
+// The terminal's defaults carry no date; "noenhanced" keeps underscores literal.
+constexpr const char* kSvgTerminal =
+    "set terminal svg size 900,420 font \"sans,11\" noenhanced background \"white\"\n";
+
+fs::path plot_tmp(const fs::path& dir, const std::string& name) {
+    return dir / (name + ".tmp." + std::to_string(getpid()));
+}
+
+// Puts a plot gnuplot wrote under its temporary name into place; "" or why not.
+std::string rename_plot(const fs::path& dir, const std::string& name) {
+    const fs::path tmp = plot_tmp(dir, name);
+    std::error_code ec;
+    fs::rename(tmp, dir / name, ec);
+    if (ec) {
+        fs::remove(tmp, ec);
+        return "cannot rename " + tmp.string() + ": " + ec.message();
+    }
+    return "";
+}
+
 // gnuplot writes `name` under a temporary name first; renamed into place only when it
 // succeeded, so a crashed gnuplot cannot leave a truncated SVG that looks complete.
 std::string plot(const fs::path& dir, const std::string& name, const std::string& body) {
-    const std::string pid = std::to_string(getpid());
-    const fs::path tmp = dir / (name + ".tmp." + pid);
-    // The terminal's defaults carry no date; "noenhanced" keeps underscores literal.
-    const std::string script = fmt::format(
-        "set terminal svg size 900,420 font \"sans,11\" noenhanced background \"white\"\n"
-        "set output \"{}\"\n{}",
-        tmp.string(), body);
-    std::string error = run_gnuplot(script, dir / (name + ".gp.tmp." + pid));
+    const fs::path tmp = plot_tmp(dir, name);
+    const std::string script =
+        fmt::format("{}set output \"{}\"\n{}", kSvgTerminal, tmp.string(), body);
+    std::string error = run_gnuplot(script, dir / (name + ".gp.tmp." + std::to_string(getpid())));
     std::error_code ec;
     if (error.empty() && !fs::exists(tmp))
         error = "gnuplot wrote no " + name;
@@ -88,12 +104,38 @@ std::string plot(const fs::path& dir, const std::string& name, const std::string
         fs::remove(tmp, ec);
         return error;
     }
-    fs::rename(tmp, dir / name, ec);
-    if (ec) {
-        fs::remove(tmp, ec);
-        return "cannot rename " + tmp.string() + ": " + ec.message();
+    return rename_plot(dir, name);
+}
+
+struct PlotJob {
+    const char* key;
+    std::string name;
+    std::string body;
+};
+
+// Every plot from one gnuplot process (`reset` between them; each SVG is byte for byte what
+// a gnuplot of its own writes): a gnuplot start is ~20 ms, and with two per run the plots
+// were ~30% of a sweep of short points. True when every plot was written and put in place;
+// false leaves nothing behind, and the caller draws them one by one, so a failure is named
+// for the plot that has it.
+bool plot_together(const fs::path& dir, const std::vector<PlotJob>& jobs) {
+    std::string script = kSvgTerminal;
+    for (const PlotJob& job : jobs)
+        script += fmt::format("set output \"{}\"\n{}unset output\nreset\n",
+                              plot_tmp(dir, job.name).string(), job.body);
+    bool written = run_gnuplot(script, dir / ("plots.gp.tmp." + std::to_string(getpid()))).empty();
+    for (const PlotJob& job : jobs)
+        written = written && fs::exists(plot_tmp(dir, job.name));
+    std::error_code ec;
+    if (!written) {
+        for (const PlotJob& job : jobs)
+            fs::remove(plot_tmp(dir, job.name), ec);
+        return false;
     }
-    return "";
+    bool placed = true;
+    for (const PlotJob& job : jobs)
+        placed = rename_plot(dir, job.name).empty() && placed;
+    return placed;
 }
 
 std::string frame_time_body(const FigureInputs& in, const RunObservations& obs) {
@@ -263,26 +305,33 @@ nlohmann::json write_report_figures(const FigureInputs& in, const RunObservation
     using nlohmann::json;
     const fs::path dir(in.out_dir);
     json figures = {{"plots", json::object()}, {"plots_note", nullptr}, {"fig9", nullptr}};
-    std::vector<std::string> notes;
-    bool gnuplot_missing = false;
-    auto draw = [&](const char* key, const std::string& name, const std::string& body) {
-        if (body.empty() || gnuplot_missing)
-            return;
-        const std::string error = plot(dir, name, body);
-        if (error.empty()) {
-            figures["plots"][key] = name;
-        } else {
-            // One failure explains the rest: a missing gnuplot is not retried per plot.
-            gnuplot_missing = error.find("not found") != std::string::npos ||
-                              error.find("could not be started") != std::string::npos;
-            notes.push_back(error);
-        }
-    };
+    std::vector<PlotJob> jobs;
     if (!obs.frames.empty())
-        draw("frame_time", "frame_time.svg", frame_time_body(in, obs));
-    draw("fifo_fill", "fifo_fill.svg", fifo_fill_body(fills));
-    if (!notes.empty())
-        figures["plots_note"] = notes.front();
+        jobs.push_back({"frame_time", "frame_time.svg", frame_time_body(in, obs)});
+    jobs.push_back({"fifo_fill", "fifo_fill.svg", fifo_fill_body(fills)});
+    jobs.erase(
+        std::remove_if(jobs.begin(), jobs.end(), [](const PlotJob& j) { return j.body.empty(); }),
+        jobs.end());
+    if (jobs.size() > 1 && plot_together(dir, jobs)) {
+        for (const PlotJob& job : jobs)
+            figures["plots"][job.key] = job.name;
+    } else {
+        std::vector<std::string> notes;
+        for (const PlotJob& job : jobs) {
+            const std::string error = plot(dir, job.name, job.body);
+            if (error.empty()) {
+                figures["plots"][job.key] = job.name;
+                continue;
+            }
+            notes.push_back(error);
+            // One failure explains the rest: a missing gnuplot is not retried per plot.
+            if (error.find("not found") != std::string::npos ||
+                error.find("could not be started") != std::string::npos)
+                break;
+        }
+        if (!notes.empty())
+            figures["plots_note"] = notes.front();
+    }
 
     const auto staged =
         std::find_if(obs.frames.begin(), obs.frames.end(), [](const FrameResult& f) {

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
@@ -189,6 +190,36 @@ TEST(RunReport, WithoutGnuplotTheReportSaysSoInOneLineAndTheRunStillFinishes) {
         ++notes;
     EXPECT_EQ(notes, 2u) << md;  // one line in each plot's section
     EXPECT_TRUE(has(r.err, "dm642tb: warning: no plots:")) << r.err;
+    for (const auto& e : fs::directory_iterator(out))
+        EXPECT_FALSE(has(e.path().filename().string(), ".tmp")) << e.path();
+}
+
+// The plots come from one gnuplot process; when that fails, each is drawn on its own, so a
+// plot that gnuplot can draw is still there and the note names the one it cannot. The stand-in
+// gnuplot refuses any script with the FIFO plot in it and writes a stub SVG otherwise.
+TEST(RunReport, APlotGnuplotFailsOnDoesNotCostTheOther) {
+    const fs::path out = fresh_dir("report_one_plot_fails");
+    const fs::path fake = out.parent_path() / "report_one_plot_fails_gnuplot.sh";
+    {
+        std::ofstream f(fake);
+        f << "#!/bin/sh\n"
+             "grep -q 'FIFO fill' \"$1\" && exit 3\n"
+             "out=$(sed -n 's/^set output \"\\(.*\\)\"$/\\1/p' \"$1\" | head -n 1)\n"
+             "echo '<svg/>' > \"$out\"\n";
+    }
+    fs::permissions(fake, fs::perms::owner_all);
+    setenv("DM642TB_GNUPLOT", fake.c_str(), 1);
+    const RunResult r = run_default(out, "report_one_plot_fails", 1);
+    unsetenv("DM642TB_GNUPLOT");
+    ASSERT_TRUE(fs::exists(out / "report.json")) << r.err;
+    EXPECT_EQ(slurp((out / "frame_time.svg").string()), "<svg/>\n");
+    EXPECT_FALSE(fs::exists(out / "fifo_fill.svg"));
+    const nlohmann::json report = load_report(out);
+    EXPECT_EQ(report["figures"]["plots"].value("frame_time", ""), "frame_time.svg");
+    EXPECT_FALSE(report["figures"]["plots"].contains("fifo_fill"));
+    ASSERT_TRUE(report["figures"]["plots_note"].is_string());
+    EXPECT_TRUE(has(report["figures"]["plots_note"].get<std::string>(), "exit status 3"))
+        << report["figures"]["plots_note"];
     for (const auto& e : fs::directory_iterator(out))
         EXPECT_FALSE(has(e.path().filename().string(), ".tmp")) << e.path();
 }
