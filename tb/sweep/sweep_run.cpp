@@ -35,6 +35,9 @@ namespace {
 
 volatile std::sig_atomic_t g_signals = 0;
 
+// How often the launch loop looks for finished points and stop signals.
+constexpr int kPollMs = 5;
+
 void on_sweep_stop_signal(int) {
     if (g_signals < 100)
         g_signals = g_signals + 1;
@@ -301,11 +304,13 @@ int run_sweep(const SweepOptions& o) {
             if (running.empty())
                 break;
             // Polled, not blocking: the signal may land on another thread (OpenCV's pool),
-            // which would leave a blocking waitpid asleep until some point ends.
+            // which would leave a blocking waitpid asleep until some point ends. Every 5 ms:
+            // a point's end waits for the next poll, and at 50 ms that was ~25 ms of idle
+            // cores per point, a seventh of a sweep of 2-frame points.
             int status = 0;
             const pid_t pid = waitpid(-1, &status, WNOHANG);
             if (pid == 0) {
-                std::this_thread::sleep_for(std::chrono::milliseconds(50));
+                std::this_thread::sleep_for(std::chrono::milliseconds(kPollMs));
                 continue;
             }
             if (pid < 0) {

@@ -228,7 +228,7 @@ TEST(SweepCli, SecondSignalStopsRunningPointsWhichRunAgainOnResume) {
     const pid_t pid = spawn_dm642tb(args, fs::path(DM642_SYSTEM_OUT) / "logs" / "interrupt2.err");
     ASSERT_GE(pid, 0);
     // p0001 (24 frames, ~0.4 s in a Release build) is running once p0000 has finished, and
-    // still is at the second signal, two of the sweep's 50 ms polls later: were it done, the
+    // still is at the second signal, 100 ms (twenty of the sweep's polls) later: were it done, the
     // sweep could have finished too, and the second signal would meet a process past its
     // handlers (points run forked, so they no longer pay a process start).
     EXPECT_TRUE(wait_for_file(out / "points/p0000/point.json"));
