@@ -2,7 +2,6 @@
 // (TINT0 -> INT14 through the reset MUXH). Each TEST builds one and calls sc_start once.
 #pragma once
 
-#include <tlm_utils/simple_initiator_socket.h>
 #include <systemc>
 
 #include <string>
@@ -12,20 +11,18 @@
 #include "models/dspbios/os.h"
 #include "models/intc/interrupt_selector.h"
 #include "models/timer/timer.h"
+#include "tests/support/socket_binder.h"
 
 namespace dm642::test {
 
-struct Driver : sc_core::sc_module {
-    tlm_utils::simple_initiator_socket<Driver> out{"out"};
-    explicit Driver(sc_core::sc_module_name name) : sc_core::sc_module(name) {}
-};
+using dm642::testing::SocketBinder;
 
 struct Bench {
     ClockDomain cpu{"cpu", 600'000'000};
     C64xCore core{"core", cpu};
     InterruptSelector intc{"intc", cpu};
     Timer timer0{"timer0", cpu};
-    Driver d0{"d0"}, d1{"d1"};
+    SocketBinder d0{"d0"}, d1{"d1"};
     OsParams p;
     Os os;
     std::vector<std::string> log;

@@ -6,26 +6,22 @@
 #include <tuple>
 #include <vector>
 
-#include <tlm_utils/simple_initiator_socket.h>
-
 #include "models/c64x/core.h"
 #include "models/intc/interrupt_selector.h"
 #include "models/timer/timer.h"
+#include "tests/support/socket_binder.h"
 
 namespace dm642 {
 namespace {
 
-struct Driver : sc_core::sc_module {
-    tlm_utils::simple_initiator_socket<Driver> out{"out"};
-    explicit Driver(sc_core::sc_module_name name) : sc_core::sc_module(name) {}
-};
+using dm642::testing::SocketBinder;
 
 struct Bench {
     ClockDomain cpu{"cpu", 600'000'000};
     C64xCore core{"core", cpu};
     InterruptSelector intc{"intc", cpu};
     Timer timer0{"timer0", cpu};
-    Driver d0{"d0"}, d1{"d1"};
+    SocketBinder d0{"d0"}, d1{"d1"};
     Bench() {
         d0.out.bind(intc.in);
         d1.out.bind(timer0.in);

@@ -4,9 +4,8 @@
 #include <functional>
 #include <vector>
 
-#include <tlm_utils/simple_initiator_socket.h>
-
 #include "models/timer/timer.h"
+#include "tests/support/socket_binder.h"
 
 namespace dm642 {
 namespace {
@@ -14,11 +13,7 @@ namespace {
 using namespace timer_ctl;
 constexpr uint32_t kStart = bit(kGo) | bit(kHld) | bit(kClksrc);
 
-// Binds a peripheral's target socket (the board's bus does this in the platform).
-struct Driver : sc_core::sc_module {
-    tlm_utils::simple_initiator_socket<Driver> out{"out"};
-    explicit Driver(sc_core::sc_module_name name) : sc_core::sc_module(name) {}
-};
+using dm642::testing::SocketBinder;
 
 struct PulseLog : EventReceiver {
     std::vector<sc_core::sc_time> times;
@@ -33,7 +28,7 @@ struct Bench {
     ClockDomain cpu{"cpu", 600'000'000};
     Timer timer{"timer", cpu};
     PulseLog log;
-    Driver driver{"driver"};
+    SocketBinder driver{"driver"};
     Bench() {
         timer.tint.bind(log, 1);
         driver.out.bind(timer.in);
@@ -80,7 +75,7 @@ TEST(TimerBench, CountsAtCpuOver8ForAnyCpuClock) {
     // 720 MHz grade: 90 MHz timer clock, 1 ms = 90 000 increments.
     ClockDomain cpu{"cpu720", 720'000'000};
     Timer timer{"timer720", cpu};
-    Driver driver{"driver"};
+    SocketBinder driver{"driver"};
     driver.out.bind(timer.in);
     uint32_t at_1ms = 0;
     sc_core::sc_spawn(
@@ -216,7 +211,7 @@ namespace {
 TEST(TimerBench, WriteAtTheInstantOfATintKeepsTheTint) {
     ClockDomain cpu{"cpu", 600'000'000};
     Timer timer{"timer", cpu};
-    Driver driver{"driver"};
+    SocketBinder driver{"driver"};
     driver.out.bind(timer.in);
     PulseLog log;
     timer.tint.bind(log, 1);
