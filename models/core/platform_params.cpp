@@ -203,6 +203,12 @@ ParamSchema build_schema() {
                  "record and write timeline.json and waves.vcd (false: neither is recorded, "
                  "and stale ones in --out are removed)",
                  "testbench switch"));
+    s.add(choice("run.host_timing", T::kBool, "true", "", {},
+                 "after the simulation, time the kernels natively on the first ranged pair: "
+                 "report.json host.kernels_ms (Table 3's general-PC column) and host.speed's "
+                 "kernel_ms and modelling_overhead (false: neither is measured, which saves the "
+                 "8 native pipeline runs they take; dm642tb sweep sets false for its points)",
+                 "testbench switch: host measurement only, no simulated result depends on it"));
     s.add(num("run.trace_ms", T::kDouble, "4000", "ms", 0, 1e9,
               "timeline.json and waves.vcd cover the first this many ms of simulated time "
               "(0 = the whole run); the recorder keeps every event in memory, so the window "

@@ -338,14 +338,16 @@ int run_scenario(const RunOptions& options) {
         totals.max_fifo_fill_bytes = max_fill;
     totals.cpu_load = board.cpu().load();
     totals.emif_utilization = board.emif().utilization();
+    // Both native timings below only describe this host; a sweep point skips them
+    // (run.host_timing), since they cost more CPU than a short point's simulation.
+    const bool host_timing = config.get_bool("run.host_timing") && !obs.frames.empty();
     // The native kernels on the first ranged pair, for the cost split per frame.
     const std::optional<double> kernel_ms =
-        obs.frames.empty() ? std::nullopt
-                           : native_kernel_cpu_ms(obs.frames.front(), fw_config.pipeline);
+        host_timing ? native_kernel_cpu_ms(obs.frames.front(), fw_config.pipeline) : std::nullopt;
     HostStats host{wall, sc_core::sc_time_stamp().to_seconds(), process_peak_rss_mb(), nullptr};
     // Table 3's host column: the same kernels natively on the first ranged pair, after the
     // simulation so its wall time is not in host.wall_s.
-    if (!obs.frames.empty()) {
+    if (host_timing) {
         if (const auto times =
                 time_host_kernels(obs.frames.front(), fw_config.pipeline, geometry)) {
             host.kernels = host_kernels_json(*times);

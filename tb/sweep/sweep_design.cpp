@@ -135,6 +135,19 @@ void validate_spec(const SweepSpec& spec, const ParamSchema& schema) {
     }
 }
 
+void add_sweep_point_defaults(SweepSpec& spec) {
+    for (const char* const assignment : {"run.trace=false", "run.host_timing=false"}) {
+        const std::string name = name_of_assignment(assignment);
+        const bool named =
+            std::any_of(spec.sets.begin(), spec.sets.end(),
+                        [&](const std::string& s) { return name_of_assignment(s) == name; }) ||
+            std::any_of(spec.axes.begin(), spec.axes.end(),
+                        [&](const GridAxis& axis) { return axis.name == name; });
+        if (!named)
+            spec.sets.push_back(assignment);
+    }
+}
+
 std::vector<SweepPoint> generate_points(const SweepSpec& spec) {
     std::vector<std::vector<size_t>> level_sets;
     const size_t axes = spec.axes.size();

@@ -66,6 +66,13 @@ std::string design_name(SweepDesign design);
 // kMaxSweepPoints) and every --set value. Throws InputError.
 void validate_spec(const SweepSpec& spec, const ParamSchema& schema = platform_param_schema());
 
+// What a sweep's points do differently from a lone `dm642tb run`, added to spec.sets unless
+// --set or --grid names the parameter: run.trace=false (timeline.json and waves.vcd are ~6 MB
+// per 24-frame point and a point is rerun with `dm642tb run` to look inside it) and
+// run.host_timing=false (the native kernel timings describe the host, not the design point,
+// and cost more than a short point's simulation).
+void add_sweep_point_defaults(SweepSpec& spec);
+
 // Every point of the design in a fixed order: full factorial with the last axis varying
 // fastest; OFAT as described above. Ids are zero-padded to a width fixed by the point count.
 std::vector<SweepPoint> generate_points(const SweepSpec& spec);

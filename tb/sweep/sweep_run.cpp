@@ -181,6 +181,7 @@ int run_sweep(const SweepOptions& o) {
     for (const std::string& g : o.grids)
         spec.axes.push_back(parse_grid(g));
     spec.sets = o.sets;
+    add_sweep_point_defaults(spec);
     validate_spec(spec);
     std::optional<Shard> shard;
     if (!o.shard.empty())

@@ -67,6 +67,15 @@ TEST(SweepCli, ShardsMergedEqualTheWholeSweepAndARerunResumes) {
     EXPECT_GT(report("p0000")["summary"]["frame_time_ms"]["max"].get<double>(),
               report("p0002")["summary"]["frame_time_ms"]["max"].get<double>());
     EXPECT_EQ(report("p0001")["config"]["vp.fifo_bytes"], 5120);
+    // Points skip the trace and the native kernel timings (the host, not the point) unless
+    // the sweep names them; the summary's command shows it.
+    EXPECT_EQ(report("p0000")["config"]["run.trace"], false);
+    EXPECT_FALSE(fs::exists(whole / "points/p0000/timeline.json"));
+    EXPECT_FALSE(fs::exists(whole / "points/p0000/waves.vcd"));
+    EXPECT_EQ(report("p0000")["config"]["run.host_timing"], false);
+    EXPECT_FALSE(report("p0000")["host"].contains("kernels_ms"));
+    EXPECT_NE(md.find("--set run.trace=false --set run.host_timing=false"), std::string::npos)
+        << md;
 
     const fs::path s1 = fresh_dir("shard1"), s2 = fresh_dir("shard2"), merged = fresh_dir("merged");
     const RunResult a = run_dm642tb(sweep_args(s1, {"--shard", "1/2"}), "shard1");
@@ -112,6 +121,39 @@ TEST(SweepCli, ShardsMergedEqualTheWholeSweepAndARerunResumes) {
     EXPECT_EQ(slurp((whole / "points/p0003/report.json").string()), kept);
     EXPECT_EQ(slurp((whole / "results.csv").string()), csv);
     EXPECT_EQ(slurp((whole / "summary.md").string()), md);
+}
+
+TEST(SweepCli, APointTimesTheHostKernelsAndTracesOnlyWhenTheSweepAsks) {
+    const fs::path out = fresh_dir("host_timing");
+    const RunResult r =
+        run_dm642tb({"sweep", kScenario, "--grid", "run.host_timing=true,false", "--set",
+                     "run.frames=2", "--set", "run.trace=true", "--out", out.string()},
+                    "host_timing");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto point = [&](const char* id) {
+        return nlohmann::json::parse(slurp((out / "points" / id / "report.json").string()));
+    };
+    const nlohmann::json timed = point("p0000"), untimed = point("p0001");
+    ASSERT_EQ(timed["config"]["run.host_timing"], true);
+    ASSERT_EQ(untimed["config"]["run.host_timing"], false);
+    EXPECT_GT(timed["host"]["kernels_ms"]["match"].get<double>(), 0.0) << timed["host"].dump();
+    EXPECT_GT(timed["host"]["speed"]["modelling_overhead"].get<double>(), -1.0);
+    EXPECT_FALSE(untimed["host"].contains("kernels_ms")) << untimed["host"].dump();
+    EXPECT_FALSE(untimed["host"]["speed"].contains("kernel_ms"));
+    EXPECT_FALSE(untimed["host"]["speed"].contains("modelling_overhead"));
+    // The split measured inside the run needs no native re-run.
+    EXPECT_GT(untimed["host"]["speed"]["platform_in_run_ms"].get<double>(), 0.0);
+    EXPECT_NE(slurp((out / "points/p0000/run.log").string()).find("Table 3, frame 0"),
+              std::string::npos);
+    EXPECT_EQ(slurp((out / "points/p0001/run.log").string()).find("Table 3"), std::string::npos);
+    EXPECT_TRUE(fs::exists(out / "points/p0001/timeline.json"));  // asked for with --set
+    // Everything but the host section is the same: the switch only measures.
+    nlohmann::json a = timed, b = untimed;
+    for (nlohmann::json* j : {&a, &b}) {
+        j->erase("host");
+        (*j)["config"].erase("run.host_timing");
+    }
+    EXPECT_EQ(a, b);
 }
 
 TEST(SweepCli, BadArgumentsExitTwoBeforeAnyPointRuns) {

@@ -134,6 +134,23 @@ TEST(SweepDesignGen, OfatVariesOneAxisFromTheBase) {
               (std::vector<std::string>{"algo.window=15", "algo.max_disparity=32"}));
 }
 
+TEST(SweepDesignGen, PointsSkipTraceAndHostTimingUnlessTheSweepNamesThem) {
+    SweepSpec plain = spec_of({"cpu.clock_mhz=500,600"}, SweepDesign::kFull, {"run.frames=2"});
+    add_sweep_point_defaults(plain);
+    EXPECT_EQ(plain.sets, (std::vector<std::string>{"run.frames=2", "run.trace=false",
+                                                    "run.host_timing=false"}));
+    add_sweep_point_defaults(plain);  // named now: nothing added twice
+    EXPECT_EQ(plain.sets.size(), 3u);
+    validate_spec(plain);
+    EXPECT_EQ(generate_points(plain)[1].assignments.back(), "cpu.clock_mhz=600");
+
+    SweepSpec chosen =
+        spec_of({"run.trace=true,false"}, SweepDesign::kFull, {" run.host_timing = true"});
+    add_sweep_point_defaults(chosen);
+    EXPECT_EQ(chosen.sets, (std::vector<std::string>{" run.host_timing = true"}));
+    validate_spec(chosen);  // a default added beside an axis would be refused here
+}
+
 TEST(SweepDesignGen, IdsWidenWithThePointCount) {
     std::string levels;
     for (int v = 1; v <= 120; ++v)
