@@ -106,6 +106,60 @@ private:
 
 }  // namespace
 
+namespace {
+
+struct CachedImage {
+    std::string path;
+    int flags = 0;
+    uintmax_t file_bytes = 0;
+    fs::file_time_type modified;
+    cv::Mat image;
+};
+
+struct ImageCache {
+    bool enabled = false;
+    size_t bytes = 0;
+    std::vector<CachedImage> entries;
+};
+
+ImageCache& image_cache() {
+    static ImageCache cache;
+    return cache;
+}
+
+}  // namespace
+
+void enable_image_cache() {
+    image_cache().enabled = true;
+}
+
+cv::Mat read_image(const std::string& path, int flags) {
+    ImageCache& cache = image_cache();
+    if (!cache.enabled)
+        return cv::imread(path, flags);
+    std::error_code ec;
+    const uintmax_t file_bytes = fs::file_size(path, ec);
+    const fs::file_time_type modified = ec ? fs::file_time_type() : fs::last_write_time(path, ec);
+    if (ec)
+        return cv::imread(path, flags);
+    const auto hit = std::find_if(cache.entries.begin(), cache.entries.end(), [&](const auto& e) {
+        return e.path == path && e.flags == flags;
+    });
+    if (hit != cache.entries.end()) {
+        if (hit->file_bytes == file_bytes && hit->modified == modified)
+            return hit->image.clone();
+        cache.bytes -= hit->image.total() * hit->image.elemSize();  // the file changed
+        cache.entries.erase(hit);
+    }
+    cv::Mat image = cv::imread(path, flags);
+    const size_t bytes = image.total() * image.elemSize();
+    if (image.empty() || cache.bytes + bytes > kImageCacheBytes)
+        return image;
+    cache.bytes += bytes;
+    cache.entries.push_back({path, flags, file_bytes, modified, image});
+    return image.clone();
+}
+
 cv::Mat load_grey_image(const std::string& path, const std::string& role) {
     std::error_code ec;
     if (path.empty())
@@ -130,7 +184,7 @@ cv::Mat load_grey_image(const std::string& path, const std::string& role) {
     {
         const StderrCapture capture;
         try {
-            raw = cv::imread(path, cv::IMREAD_UNCHANGED);
+            raw = read_image(path, cv::IMREAD_UNCHANGED);
         } catch (const cv::Exception&) {
             raw = cv::Mat();
         }

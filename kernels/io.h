@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include <cstddef>
 #include <string>
 
 namespace dm642 {
@@ -20,6 +21,17 @@ struct StereoPair {
     cv::Mat left;   // CV_8UC1
     cv::Mat right;  // CV_8UC1, same size as left
 };
+
+// cv::imread(path, flags), through a process-wide cache of decoded images once
+// enable_image_cache() was called (off by default; not thread-safe). An entry is used only
+// while the file's size and modification time are unchanged, and each call returns its own
+// copy of the pixels. A sweep enables it and decodes the scenario's images before it forks
+// its points, which inherit the decoded images instead of decoding them again
+// (docs/performance.md "Sweep throughput"). At most kImageCacheBytes are kept; past that,
+// images are decoded on every call.
+constexpr size_t kImageCacheBytes = size_t{512} << 20;
+void enable_image_cache();
+cv::Mat read_image(const std::string& path, int flags);
 
 // Both images of a pair, with a size mismatch reported as an InputError naming both files.
 StereoPair load_stereo_pair(const std::string& left_path, const std::string& right_path);

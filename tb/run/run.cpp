@@ -71,6 +71,21 @@ void refuse_timing_faults_at_field_level(const Scenario& scenario) {
 
 }  // namespace
 
+std::vector<std::array<cv::Mat, 2>> decode_frame_images(const Scenario& scenario) {
+    std::vector<std::array<cv::Mat, 2>> images;
+    for (const ImagePair& p : scenario.frames.pairs) {
+        std::array<cv::Mat, 2> pair = {read_image(p.left, cv::IMREAD_COLOR),
+                                       read_image(p.right, cv::IMREAD_COLOR)};
+        for (unsigned cam = 0; cam < 2; ++cam) {
+            if (pair[cam].empty())
+                throw InputError((cam == 0 ? p.left : p.right) +
+                                 ": frames.pairs: cannot read the image");
+        }
+        images.push_back(pair);
+    }
+    return images;
+}
+
 int run_scenario(const RunOptions& options) {
     // The kernel's banner would go to stdout on first use; the run's output is its files.
     setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 1);
@@ -99,17 +114,7 @@ int run_scenario(const RunOptions& options) {
     }
 
     // Each distinct pair is decoded once; the cameras cycle through them.
-    std::vector<std::array<cv::Mat, 2>> images;
-    for (const ImagePair& p : scenario.frames.pairs) {
-        std::array<cv::Mat, 2> pair = {cv::imread(p.left, cv::IMREAD_COLOR),
-                                       cv::imread(p.right, cv::IMREAD_COLOR)};
-        for (unsigned cam = 0; cam < 2; ++cam) {
-            if (pair[cam].empty())
-                throw InputError((cam == 0 ? p.left : p.right) +
-                                 ": frames.pairs: cannot read the image");
-        }
-        images.push_back(pair);
-    }
+    const std::vector<std::array<cv::Mat, 2>> images = decode_frame_images(scenario);
 
     Board::Options board_options;
     double max_phase_ms = 0;

@@ -2,8 +2,13 @@
 // reported (DESIGN.md 3, 5.4). One run per process, since SystemC elaborates once.
 #pragma once
 
+#include <opencv2/core.hpp>
+
+#include <array>
 #include <string>
 #include <vector>
+
+#include "tb/scenario/scenario.h"
 
 namespace dm642 {
 
@@ -12,6 +17,10 @@ struct RunOptions {
     std::vector<std::string> set_assignments;  // "name=value", applied after the scenario
     std::string out_dir;                       // empty = out/<scenario name>
 };
+
+// Each distinct image pair of the scenario (frames.pairs) as the cameras get it: BGR, 8 bits
+// (cv::IMREAD_COLOR), through kernels/io.h's image cache. InputError when one cannot be read.
+std::vector<std::array<cv::Mat, 2>> decode_frame_images(const Scenario& scenario);
 
 // Returns the exit code (0 every check passed, 1 a check failed). Throws InputError for bad
 // input (exit 2).

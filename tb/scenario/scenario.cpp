@@ -422,7 +422,7 @@ private:
             const YAML::Node file = r_.required(d, field, "file");
             const std::string path = existing_file(file, field + ".file");
             g.disparity_scale = r_.positive(r_.required(d, field, "scale"), field + ".scale");
-            const cv::Mat raw = cv::imread(path, cv::IMREAD_GRAYSCALE | cv::IMREAD_ANYDEPTH);
+            const cv::Mat raw = read_image(path, cv::IMREAD_GRAYSCALE | cv::IMREAD_ANYDEPTH);
             if (raw.empty())
                 r_.fail(file, field + ".file", "cannot decode " + path + " as an image");
             if (s_.frames.kind != ScenarioFrames::Kind::kImages) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -136,6 +137,43 @@ TEST_F(IoTest, UnwritableTargetIsAnInputErrorAndLeavesNothing) {
         ++files;
     }
     EXPECT_EQ(files, 1);  // only "taken"
+}
+
+// Process-wide once enabled: each test here is its own process under CTest.
+TEST_F(IoTest, ImageCacheGivesOwnCopiesKeyedByFileSizeAndTime) {
+    const std::string file = path("c.ppm");  // uncompressed: the size depends on the pixels' count
+    const cv::Mat first(6, 8, CV_8UC3, cv::Scalar(10, 20, 30));
+    ASSERT_TRUE(cv::imwrite(file, first));
+    const auto written = fs::last_write_time(file);
+    enable_image_cache();
+    cv::Mat a = read_image(file, cv::IMREAD_COLOR);
+    ASSERT_EQ(cv::norm(a, first, cv::NORM_INF), 0.0);
+    a.setTo(cv::Scalar(0, 0, 0));  // a caller's edits stay its own
+    const cv::Mat b = read_image(file, cv::IMREAD_COLOR);
+    EXPECT_EQ(cv::norm(b, first, cv::NORM_INF), 0.0);
+    EXPECT_NE(b.data, a.data);
+
+    // Other pixels of the same size under the old time: still the cached image (what makes
+    // the hit visible; a file rewritten within the same clock tick keeps its time).
+    const cv::Mat other(6, 8, CV_8UC3, cv::Scalar(1, 2, 3));
+    ASSERT_TRUE(cv::imwrite(file, other));
+    fs::last_write_time(file, written);
+    EXPECT_EQ(cv::norm(read_image(file, cv::IMREAD_COLOR), first, cv::NORM_INF), 0.0);
+    // Another decode mode is another entry.
+    const cv::Mat grey = read_image(file, cv::IMREAD_GRAYSCALE);
+    EXPECT_EQ(grey.type(), CV_8UC1);
+    EXPECT_EQ(grey.at<uint8_t>(0, 0), cv::imread(file, cv::IMREAD_GRAYSCALE).at<uint8_t>(0, 0));
+    // A new time is decoded again.
+    fs::last_write_time(file, written + std::chrono::seconds(1));
+    EXPECT_EQ(cv::norm(read_image(file, cv::IMREAD_COLOR), other, cv::NORM_INF), 0.0);
+    // So is a new size, even under the old time, and a file that no longer decodes is empty.
+    const cv::Mat bigger(7, 9, CV_8UC3, cv::Scalar(4, 5, 6));
+    ASSERT_TRUE(cv::imwrite(file, bigger));
+    fs::last_write_time(file, written);
+    EXPECT_EQ(cv::norm(read_image(file, cv::IMREAD_COLOR), bigger, cv::NORM_INF), 0.0);
+    EXPECT_EQ(load_grey_image(file, "left").size(), bigger.size());
+    std::ofstream(file, std::ios::binary | std::ios::trunc) << "not an image";
+    EXPECT_TRUE(read_image(file, cv::IMREAD_COLOR).empty());
 }
 
 TEST(DisparityPng, KittiEncodingKeepsZeroDistinctFromNone) {
