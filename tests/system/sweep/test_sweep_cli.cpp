@@ -76,6 +76,9 @@ TEST(SweepCli, ShardsMergedEqualTheWholeSweepAndARerunResumes) {
     EXPECT_FALSE(report("p0000")["host"].contains("kernels_ms"));
     EXPECT_NE(md.find("--set run.trace=false --set run.host_timing=false"), std::string::npos)
         << md;
+    EXPECT_NE(md.find("to look inside one, run it alone: `dm642tb run " + kScenario),
+              std::string::npos)
+        << md;
 
     const fs::path s1 = fresh_dir("shard1"), s2 = fresh_dir("shard2"), merged = fresh_dir("merged");
     const RunResult a = run_dm642tb(sweep_args(s1, {"--shard", "1/2"}), "shard1");
