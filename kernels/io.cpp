@@ -13,6 +13,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
+#include <stdexcept>
 #include <system_error>
 #include <vector>
 
@@ -30,27 +31,10 @@ std::string temp_path_for(const std::string& path) {
     return path + ".tmp." + std::to_string(static_cast<long>(::getpid()));
 }
 
-// Writes bytes to a temporary file beside path, flushes, then renames into place.
 void write_bytes_atomic(const std::string& path, const char* data, size_t size) {
-    const std::string tmp = temp_path_for(path);
-    std::FILE* file = std::fopen(tmp.c_str(), "wb");
-    if (file == nullptr) {
-        throw_input_error(path, "",
-                          std::string("cannot create output file: ") + std::strerror(errno));
-    }
-    const bool written = std::fwrite(data, 1, size, file) == size;
-    const bool flushed = std::fflush(file) == 0;
-    const bool closed = std::fclose(file) == 0;
-    if (!written || !flushed || !closed) {
-        std::remove(tmp.c_str());
-        throw_input_error(path, "", "cannot write output file (disk full?)");
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-        const int err = errno;
-        std::remove(tmp.c_str());
-        throw_input_error(path, "",
-                          std::string("cannot rename output into place: ") + std::strerror(err));
-    }
+    AtomicFileWriter writer(path);
+    writer.write(std::string_view(data, size));
+    writer.commit();
 }
 
 // The decoders report corrupt data on stderr (libpng's default error handler, libjpeg's
@@ -158,6 +142,46 @@ cv::Mat read_image(const std::string& path, int flags) {
     cache.bytes += bytes;
     cache.entries.push_back({path, flags, file_bytes, modified, image});
     return image.clone();
+}
+
+AtomicFileWriter::AtomicFileWriter(const std::string& path)
+    : path_(path), tmp_(temp_path_for(path)), file_(std::fopen(tmp_.c_str(), "wb")) {
+    if (file_ == nullptr) {
+        throw_input_error(path, "",
+                          std::string("cannot create output file: ") + std::strerror(errno));
+    }
+}
+
+AtomicFileWriter::~AtomicFileWriter() {
+    if (file_ != nullptr) {
+        std::fclose(file_);
+        std::remove(tmp_.c_str());
+    }
+}
+
+void AtomicFileWriter::write(std::string_view bytes) {
+    if (file_ == nullptr)
+        throw std::logic_error(path_ + ": write after commit");
+    if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size())
+        throw_input_error(path_, "", "cannot write output file (disk full?)");
+}
+
+void AtomicFileWriter::commit() {
+    if (file_ == nullptr)
+        throw std::logic_error(path_ + ": committed twice");
+    const bool flushed = std::fflush(file_) == 0;
+    const bool closed = std::fclose(file_) == 0;
+    file_ = nullptr;
+    if (!flushed || !closed) {
+        std::remove(tmp_.c_str());
+        throw_input_error(path_, "", "cannot write output file (disk full?)");
+    }
+    if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
+        const int err = errno;
+        std::remove(tmp_.c_str());
+        throw_input_error(path_, "",
+                          std::string("cannot rename output into place: ") + std::strerror(err));
+    }
 }
 
 cv::Mat load_grey_image(const std::string& path, const std::string& role) {

@@ -7,7 +7,9 @@
 #include <opencv2/core.hpp>
 
 #include <cstddef>
+#include <cstdio>
 #include <string>
+#include <string_view>
 
 namespace dm642 {
 
@@ -40,6 +42,23 @@ StereoPair load_stereo_pair(const std::string& left_path, const std::string& rig
 // temporary file is removed and an InputError (unwritable location) or std::runtime_error
 // (encoder failure) is thrown; an existing file at path is left untouched.
 void write_text_atomic(const std::string& path, const std::string& text);
+// The same in pieces, for an output too large to hold whole: write() each piece, then
+// commit() renames the file into place. Destroyed uncommitted (an exception on the way), it
+// removes the temporary file, so nothing half-written appears at path.
+class AtomicFileWriter {
+public:
+    explicit AtomicFileWriter(const std::string& path);  // InputError: cannot create
+    ~AtomicFileWriter();
+    AtomicFileWriter(const AtomicFileWriter&) = delete;
+    AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;
+    void write(std::string_view bytes);  // InputError: cannot write (disk full?)
+    void commit();                       // InputError: cannot flush or rename
+
+private:
+    std::string path_;
+    std::string tmp_;
+    std::FILE* file_ = nullptr;
+};
 void write_json_atomic(const std::string& path, const nlohmann::json& json);
 // PNG of any depth OpenCV's encoder accepts (8- or 16-bit, 1/3/4 channels).
 void write_png_atomic(const std::string& path, const cv::Mat& image);

@@ -4,7 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string_view>
 
+#include "kernels/io.h"
 #include "tb/run/host_kernels.h"
 
 namespace dm642 {
@@ -20,6 +23,72 @@ nlohmann::json optional_json(const std::optional<double>& v) {
 }
 
 }  // namespace
+
+ReportFrames::ReportFrames(const RunObservations& obs)
+    : obs_(obs), range_errors_pct_(range_errors_pct(obs)) {}
+
+nlohmann::json ReportFrames::at(size_t i) const {
+    using nlohmann::json;
+    const FrameResult& f = obs_.frames[i];
+    json kernels = json::array();
+    for (const KernelCycles& k : f.kernels)
+        kernels.push_back(
+            {{"name", k.name}, {"cpu_cycles", k.cpu_cycles}, {"stall_cycles", k.stall_cycles}});
+    return {
+        {"index", f.index},
+        {"field", {f.field[0], f.field[1]}},
+        {"capture_ms", {ms(f.capture_time[0]), ms(f.capture_time[1])}},
+        {"start_ms", ms(f.start_time)},
+        {"end_ms", ms(f.end_time)},
+        {"ranging_ms", f.ranging_ms},
+        {"kernels", kernels},
+        {"features", f.features},
+        {"valid_points", f.valid_points},
+        {"distance_cm", f.has_distance ? json(f.distance_mm / 10.0) : json(nullptr)},
+        {"truth_cm", i < obs_.truth_cm.size() ? optional_json(obs_.truth_cm[i]) : json(nullptr)},
+        {"range_error_pct", optional_json(range_errors_pct_[i])},
+        {"reference_cm",
+         i < obs_.reference_cm.size() ? optional_json(obs_.reference_cm[i]) : json(nullptr)},
+        {"dropped_before", f.dropped_before}};
+}
+
+void write_report_json(const std::string& path, const nlohmann::json& report,
+                       const ReportFrames& frames) {
+    // The tree is dumped with a marker where the list goes; the list is dumped a frame at a
+    // time, each frame's lines indented to its depth (2 levels of 2 spaces), as dump(2) of the
+    // whole tree would. A raw newline cannot occur inside a dumped string, so the marker line
+    // is found only where the top-level key is.
+    static const std::string kMarker = "@@dm642tb-report-frames@@";
+    nlohmann::json tree = report;
+    tree["frames"] = kMarker;
+    const std::string text = tree.dump(2);
+    const std::string key = "\n  \"frames\": \"" + kMarker + "\"";
+    const size_t at = text.find(key);
+    if (at == std::string::npos)
+        throw std::logic_error("write_report_json: the frames marker is missing");
+    const size_t value = at + key.size() - kMarker.size() - 2;
+    AtomicFileWriter out(path);
+    out.write(std::string_view(text).substr(0, value));
+    if (frames.size() == 0) {
+        out.write("[]");
+    } else {
+        out.write("[\n");
+        std::string frame;
+        for (size_t i = 0; i < frames.size(); ++i) {
+            frame = i == 0 ? "    " : ",\n    ";
+            for (const char c : frames.at(i).dump(2)) {
+                frame += c;
+                if (c == '\n')
+                    frame += "    ";
+            }
+            out.write(frame);
+        }
+        out.write("\n  ]");
+    }
+    out.write(std::string_view(text).substr(at + key.size()));
+    out.write("\n");
+    out.commit();
+}
 
 nlohmann::json make_report_json(const RunObservations& obs, const std::vector<CheckResult>& checks,
                                 const RunSummaryInputs& totals, const nlohmann::json& config,
@@ -99,30 +168,6 @@ nlohmann::json make_report_json(const RunObservations& obs, const std::vector<Ch
                     {"disparity_accuracy", disparity_accuracy},
                     {"cpu_load", totals.cpu_load},
                     {"emif_utilization", totals.emif_utilization}};
-    json frames = json::array();
-    for (size_t i = 0; i < obs.frames.size(); ++i) {
-        const FrameResult& f = obs.frames[i];
-        json kernels = json::array();
-        for (const KernelCycles& k : f.kernels)
-            kernels.push_back(
-                {{"name", k.name}, {"cpu_cycles", k.cpu_cycles}, {"stall_cycles", k.stall_cycles}});
-        frames.push_back(
-            {{"index", f.index},
-             {"field", {f.field[0], f.field[1]}},
-             {"capture_ms", {ms(f.capture_time[0]), ms(f.capture_time[1])}},
-             {"start_ms", ms(f.start_time)},
-             {"end_ms", ms(f.end_time)},
-             {"ranging_ms", f.ranging_ms},
-             {"kernels", kernels},
-             {"features", f.features},
-             {"valid_points", f.valid_points},
-             {"distance_cm", f.has_distance ? json(f.distance_mm / 10.0) : json(nullptr)},
-             {"truth_cm", i < obs.truth_cm.size() ? optional_json(obs.truth_cm[i]) : json(nullptr)},
-             {"range_error_pct", optional_json(errors[i])},
-             {"reference_cm",
-              i < obs.reference_cm.size() ? optional_json(obs.reference_cm[i]) : json(nullptr)},
-             {"dropped_before", f.dropped_before}});
-    }
     json check_list = json::array();
     for (const CheckResult& c : checks) {
         json failures = c.failures;
@@ -144,7 +189,6 @@ nlohmann::json make_report_json(const RunObservations& obs, const std::vector<Ch
               {"exit_code", exit_code},
               {"scenario_expects_exit_code", expected_exit_code}}},
             {"summary", summary},
-            {"frames", frames},
             {"checks", check_list},
             {"config", config},
             {"scenario", scenario},
@@ -185,7 +229,7 @@ std::string make_frames_csv(const RunObservations& obs) {
     return out;
 }
 
-std::string make_report_md(const nlohmann::json& r) {
+std::string make_report_md(const nlohmann::json& r, const ReportFrames& frames) {
     using nlohmann::json;
     const auto& s = r["summary"];
     auto num = [](const json& v, const char* f) {
@@ -256,7 +300,8 @@ std::string make_report_md(const nlohmann::json& r) {
         md += "One `#` per 2 ms; `|` is the budget.\n\n```\n";
         const double budget = s["budget_ms"].get<double>();
         const int budget_col = static_cast<int>(budget / 2.0);
-        for (const auto& f : r["frames"]) {
+        for (size_t i = 0; i < frames.size(); ++i) {
+            const json f = frames.at(i);
             const double t = f["ranging_ms"].get<double>();
             const int bars = static_cast<int>(t / 2.0);
             std::string line;
@@ -290,8 +335,8 @@ std::string make_report_md(const nlohmann::json& r) {
 
     // Table 2: only when some frame has a ground-truth distance.
     bool any_truth = false;
-    for (const auto& f : r["frames"])
-        any_truth = any_truth || !f["truth_cm"].is_null();
+    for (size_t i = 0; i < frames.size() && !any_truth; ++i)
+        any_truth = !frames.at(i)["truth_cm"].is_null();
     if (any_truth) {
         md +=
             "## Table 2: range finding in the simple scenario\n\n"
@@ -301,7 +346,8 @@ std::string make_report_md(const nlohmann::json& r) {
             "accuracy (%) | ours (cm) | our accuracy (%) |\n|---|---|---|---|---|---|---|\n";
         double ref_sum = 0, our_sum = 0;
         size_t ref_n = 0, our_n = 0;
-        for (const auto& f : r["frames"]) {
+        for (size_t i = 0; i < frames.size(); ++i) {
+            const json f = frames.at(i);
             if (f["truth_cm"].is_null())
                 continue;
             const double truth = f["truth_cm"].get<double>();
@@ -333,8 +379,8 @@ std::string make_report_md(const nlohmann::json& r) {
 
     // Table 3: the simulated DSP time per kernel of the first frame, deterministic; the host
     // column differs between runs, so it lives in report.json "host" only.
-    if (!r["frames"].empty()) {
-        const json& f0 = r["frames"][0];
+    if (frames.size() > 0) {
+        const json f0 = frames.at(0);
         const double clock_mhz = r["config"].value("cpu.clock_mhz", 600.0);
         md += fmt::format(
             "## Table 3: general PC against the DSP, per kernel (frame {})\n\n"
@@ -395,13 +441,15 @@ std::string make_report_md(const nlohmann::json& r) {
     md +=
         "## Frames\n\n| frame | fields L/R | start (ms) | ranging (ms) | features | valid "
         "points | distance (cm) | dropped before |\n|---|---|---|---|---|---|---|---|\n";
-    for (const auto& f : r["frames"])
+    for (size_t i = 0; i < frames.size(); ++i) {
+        const json f = frames.at(i);
         md += fmt::format("| {} | {}/{} | {:.3f} | {:.3f} | {} | {} | {} | {} |\n",
                           f["index"].get<uint64_t>(), f["field"][0].get<uint64_t>(),
                           f["field"][1].get<uint64_t>(), f["start_ms"].get<double>(),
                           f["ranging_ms"].get<double>(), f["features"].get<int64_t>(),
                           f["valid_points"].get<int64_t>(), num(f["distance_cm"], "{:.1f}"),
                           f["dropped_before"].get<uint64_t>());
+    }
     return md;
 }
 

@@ -31,13 +31,32 @@ struct HostStats {
 
 constexpr int kReportSchemaVersion = 1;
 
+// report.json's "frames" list one object at a time, built when asked for: a long run's report
+// never holds the whole list as a JSON tree (that was ~8 KB per frame).
+class ReportFrames {
+public:
+    explicit ReportFrames(const RunObservations& obs);
+    size_t size() const { return obs_.frames.size(); }
+    nlohmann::json at(size_t i) const;
+
+private:
+    const RunObservations& obs_;
+    std::vector<std::optional<double>> range_errors_pct_;
+};
+
+// Every section of report.json but "frames" (ReportFrames has those).
 nlohmann::json make_report_json(const RunObservations& obs, const std::vector<CheckResult>& checks,
                                 const RunSummaryInputs& totals, const nlohmann::json& config,
                                 const nlohmann::json& scenario, const HostStats& host,
                                 int exit_code, int expected_exit_code);
+// report.json: the report with "frames" in its place, the same bytes as write_json_atomic of
+// the whole tree (indent 2), written one frame at a time through an AtomicFileWriter.
+void write_report_json(const std::string& path, const nlohmann::json& report,
+                       const ReportFrames& frames);
 std::string make_frames_csv(const RunObservations& obs);
-// Reads everything from the report, including "figures" (write_report_figures) when present;
-// never the "host" section, so the page is the same for two runs of the same inputs.
-std::string make_report_md(const nlohmann::json& report);
+// Reads everything from the report and its frames, including "figures"
+// (write_report_figures) when present; never the "host" section, so the page is the same for
+// two runs of the same inputs.
+std::string make_report_md(const nlohmann::json& report, const ReportFrames& frames);
 
 }  // namespace dm642

@@ -386,11 +386,12 @@ int run_scenario(const RunOptions& options) {
                       << report["figures"]["plots_note"].get<std::string>() << "\n";
     }
     write_text_atomic((dir / "frames.csv").string(), make_frames_csv(obs));
-    write_text_atomic((dir / "report.md").string(), make_report_md(report));
+    const ReportFrames report_frames(obs);
+    write_text_atomic((dir / "report.md").string(), make_report_md(report, report_frames));
     trace.finish(obs.frames);
     trace.write(out_dir);
     // report.json last: its presence means the run finished and the other files are complete.
-    write_json_atomic((dir / "report.json").string(), report);
+    write_report_json((dir / "report.json").string(), report, report_frames);
     unwind_suspended_threads();
     std::cerr << fmt::format("dm642tb: {}: {} (report in {})\n", scenario.name,
                              exit_code == 0 ? "PASS" : "FAIL", out_dir);
