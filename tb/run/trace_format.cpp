@@ -21,6 +21,33 @@ constexpr unsigned kIrqTid = 110;
 constexpr unsigned kEdmaTid = 200;  // + channel (64 = QDMA)
 constexpr unsigned kQdmaChannel = 64;
 
+// What the writers collect before handing it to their sink.
+constexpr size_t kChunkBytes = size_t{1} << 20;
+
+// `out += text` as into a std::string, passed on to the sink in chunks.
+class ChunkedText {
+public:
+    explicit ChunkedText(const TextSink& sink) : sink_(sink) { buffer_.reserve(kChunkBytes); }
+    ~ChunkedText() = default;
+    ChunkedText(const ChunkedText&) = delete;
+    ChunkedText& operator=(const ChunkedText&) = delete;
+    ChunkedText& operator+=(std::string_view text) {
+        buffer_ += text;
+        if (buffer_.size() >= kChunkBytes)
+            flush();
+        return *this;
+    }
+    void flush() {
+        if (!buffer_.empty())
+            sink_(buffer_);
+        buffer_.clear();
+    }
+
+private:
+    const TextSink& sink_;
+    std::string buffer_;
+};
+
 const char* const kComponentNames[3] = {"Y", "Cb", "Cr"};
 const char* const kQueueNames[4] = {"urgent", "high", "medium", "low"};
 
@@ -42,10 +69,14 @@ std::string json_string(const std::string& s) {
 
 // Trace events are sorted by time for reading and diffing; `seq` keeps the recording order of
 // events at the same time (a FIFO's peak before its trough).
+// One timeline event by reference: its text is formatted only as it is written, so a long
+// trace window does not hold a string per event (~180 bytes each) at once.
 struct Event {
+    enum class Source : uint8_t { kSpan, kFrame, kOwnership, kRace, kIrq, kTransfer, kFill };
     uint64_t t_ps;
     size_t seq;
-    std::string text;
+    Source source;
+    size_t index;  // into the source's list
 };
 
 std::string metadata(const char* what, unsigned tid, const std::string& arg_key,
@@ -196,7 +227,7 @@ std::vector<TraceData::FillSample> decimate_fills(const std::vector<TraceData::F
     return out;
 }
 
-std::string make_timeline_json(const TraceData& data) {
+void write_timeline_json(const TraceData& data, const TextSink& sink) {
     std::vector<std::string> meta;
     meta.push_back(metadata("process_name", 0, "name", json_string("DM642")));
     meta.push_back(metadata("process_sort_index", 0, "sort_index", "0"));
@@ -227,44 +258,73 @@ std::string make_timeline_json(const TraceData& data) {
     }
 
     std::vector<Event> events;
-    auto add = [&events](uint64_t t, std::string text) {
-        events.push_back({t, events.size(), std::move(text)});
+    auto add = [&events](uint64_t t, Event::Source source, size_t index) {
+        events.push_back({t, events.size(), source, index});
     };
-    for (const auto& s : data.spans) {
-        const std::string& label = s.label < data.labels.size() ? data.labels[s.label] : "";
-        const std::string name = label.empty() && s.context < data.contexts.size()
-                                     ? data.contexts[s.context].name
-                                     : label;
-        add(s.begin_ps, complete(name, kCpuTid + s.context, s.begin_ps, s.end_ps, ""));
-    }
-    for (const auto& f : data.frames) {
-        add(f.begin_ps, complete(fmt::format("frame {}", f.index), kFramesTid, f.begin_ps, f.end_ps,
-                                 fmt::format(R"("ranging_ms":{:.6f},"features":{})", f.ranging_ms,
-                                             f.features)));
-    }
-    for (const auto& o : data.ownership) {
-        add(o.begin_ps, complete(fmt::format("slot {}", o.buffer), kOwnershipTid + o.camera,
-                                 o.begin_ps, o.end_ps, ""));
-    }
-    for (const auto& r : data.races) {
-        add(r.t_ps, instant(fmt::format("race: ch{} wrote slot {}", r.channel, r.buffer),
-                            kOwnershipTid + r.camera, r.t_ps, ""));
-    }
-    for (const auto& e : data.irqs)
-        add(e.t_ps, instant(irq_event_name(e.event_id), kIrqTid, e.t_ps, ""));
-    for (const auto& t : data.transfers) {
-        const char* name = t.error ? "TR error" : t.final ? "TR final" : "TR";
-        // Tens of thousands per run: the name and the time only (the TR size is the capture
-        // plan's block size; an aborted TR says how far it got).
-        add(t.start_ps, complete(name, kEdmaTid + t.channel, t.start_ps, t.end_ps,
-                                 t.error ? fmt::format(R"("bytes":{})", t.bytes) : ""));
-    }
-    for (const auto& s : decimate_fills(data.fills, data.fifos.size(), data.fill_window_ps)) {
-        add(s.t_ps,
-            fmt::format(R"({{"ph":"C","name":{},"pid":{},"tid":0,"ts":{},"args":{{"bytes":{}}}}})",
-                        json_string(fifo_label(data.fifos[s.fifo]) + " fill"), kPid,
-                        format_us(s.t_ps), s.level));
-    }
+    for (size_t i = 0; i < data.spans.size(); ++i)
+        add(data.spans[i].begin_ps, Event::Source::kSpan, i);
+    for (size_t i = 0; i < data.frames.size(); ++i)
+        add(data.frames[i].begin_ps, Event::Source::kFrame, i);
+    for (size_t i = 0; i < data.ownership.size(); ++i)
+        add(data.ownership[i].begin_ps, Event::Source::kOwnership, i);
+    for (size_t i = 0; i < data.races.size(); ++i)
+        add(data.races[i].t_ps, Event::Source::kRace, i);
+    for (size_t i = 0; i < data.irqs.size(); ++i)
+        add(data.irqs[i].t_ps, Event::Source::kIrq, i);
+    for (size_t i = 0; i < data.transfers.size(); ++i)
+        add(data.transfers[i].start_ps, Event::Source::kTransfer, i);
+    const std::vector<TraceData::FillSample> fills =
+        decimate_fills(data.fills, data.fifos.size(), data.fill_window_ps);
+    for (size_t i = 0; i < fills.size(); ++i)
+        add(fills[i].t_ps, Event::Source::kFill, i);
+    auto text_of = [&data, &fills](const Event& e) -> std::string {
+        switch (e.source) {
+            case Event::Source::kSpan: {
+                const auto& s = data.spans[e.index];
+                const std::string& label = s.label < data.labels.size() ? data.labels[s.label] : "";
+                const std::string& name = label.empty() && s.context < data.contexts.size()
+                                              ? data.contexts[s.context].name
+                                              : label;
+                return complete(name, kCpuTid + s.context, s.begin_ps, s.end_ps, "");
+            }
+            case Event::Source::kFrame: {
+                const auto& f = data.frames[e.index];
+                return complete(
+                    fmt::format("frame {}", f.index), kFramesTid, f.begin_ps, f.end_ps,
+                    fmt::format(R"("ranging_ms":{:.6f},"features":{})", f.ranging_ms, f.features));
+            }
+            case Event::Source::kOwnership: {
+                const auto& o = data.ownership[e.index];
+                return complete(fmt::format("slot {}", o.buffer), kOwnershipTid + o.camera,
+                                o.begin_ps, o.end_ps, "");
+            }
+            case Event::Source::kRace: {
+                const auto& r = data.races[e.index];
+                return instant(fmt::format("race: ch{} wrote slot {}", r.channel, r.buffer),
+                               kOwnershipTid + r.camera, r.t_ps, "");
+            }
+            case Event::Source::kIrq: {
+                const auto& i = data.irqs[e.index];
+                return instant(irq_event_name(i.event_id), kIrqTid, i.t_ps, "");
+            }
+            case Event::Source::kTransfer: {
+                const auto& t = data.transfers[e.index];
+                const char* name = t.error ? "TR error" : t.final ? "TR final" : "TR";
+                // Tens of thousands per run: the name and the time only (the TR size is the
+                // capture plan's block size; an aborted TR says how far it got).
+                return complete(name, kEdmaTid + t.channel, t.start_ps, t.end_ps,
+                                t.error ? fmt::format(R"("bytes":{})", t.bytes) : "");
+            }
+            case Event::Source::kFill: {
+                const auto& f = fills[e.index];
+                return fmt::format(
+                    R"({{"ph":"C","name":{},"pid":{},"tid":0,"ts":{},"args":{{"bytes":{}}}}})",
+                    json_string(fifo_label(data.fifos[f.fifo]) + " fill"), kPid, format_us(f.t_ps),
+                    f.level);
+            }
+        }
+        return std::string();
+    };
     std::stable_sort(events.begin(), events.end(), [](const Event& a, const Event& b) {
         return a.t_ps < b.t_ps || (a.t_ps == b.t_ps && a.seq < b.seq);
     });
@@ -274,7 +334,8 @@ std::string make_timeline_json(const TraceData& data) {
         capacities += fmt::format("{}{}:{}", capacities.empty() ? "" : ",",
                                   json_string(fifo_label(f)), f.capacity);
     }
-    std::string out = "{\"displayTimeUnit\":\"ns\",\n";
+    ChunkedText out(sink);
+    out += "{\"displayTimeUnit\":\"ns\",\n";
     out += fmt::format(
         R"("otherData":{{"generator":"dm642tb run","clock":"simulated time, us from t = 0",)"
         R"("end_us":{},"fill_window_us":{},"fifo_capacity_bytes":{{{}}}}},)",
@@ -289,12 +350,12 @@ std::string make_timeline_json(const TraceData& data) {
     for (const auto& m : meta)
         line(m);
     for (const auto& e : events)
-        line(e.text);
+        line(text_of(e));
     out += "\n]}\n";
-    return out;
+    out.flush();
 }
 
-std::string make_waves_vcd(const TraceData& data) {
+void write_waves_vcd(const TraceData& data, const TextSink& sink) {
     std::vector<VcdVar> vars;
     std::vector<VcdChange> changes;
 
@@ -356,7 +417,7 @@ std::string make_waves_vcd(const TraceData& data) {
     std::stable_sort(changes.begin(), changes.end(),
                      [](const VcdChange& a, const VcdChange& b) { return a.t_ps < b.t_ps; });
 
-    std::string out;
+    ChunkedText out(sink);
     out += "$version dm642tb run $end\n";
     out +=
         "$comment simulated time from t = 0: IRQ edges (event), IFR, CPU context running "
@@ -428,7 +489,19 @@ std::string make_waves_vcd(const TraceData& data) {
     }
     if (data.end_ps > written_t)
         out += fmt::format("#{}\n", data.end_ps);
-    return out;
+    out.flush();
+}
+
+std::string make_timeline_json(const TraceData& data) {
+    std::string text;
+    write_timeline_json(data, [&text](std::string_view piece) { text += piece; });
+    return text;
+}
+
+std::string make_waves_vcd(const TraceData& data) {
+    std::string text;
+    write_waves_vcd(data, [&text](std::string_view piece) { text += piece; });
+    return text;
 }
 
 }  // namespace dm642

@@ -9,7 +9,9 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace dm642 {
@@ -117,12 +119,18 @@ std::vector<TraceData::FillSample> decimate_fills(const std::vector<TraceData::F
 // The Chrome trace event JSON object (one event per line): process "DM642"; a thread per CPU
 // context (task and ISR spans, "X", named by activity), the frames and buffer ownership, the
 // interrupt edges ("i"), one thread per EDMA channel (a "X" per TR), a counter ("C") per FIFO
-// (decimated per fill_window_ps).
-std::string make_timeline_json(const TraceData& data);
+// (decimated per fill_window_ps). Each writer hands its text to `sink` in pieces of ~1 MiB,
+// so a long trace window is never held whole as one string.
+using TextSink = std::function<void(std::string_view)>;
+void write_timeline_json(const TraceData& data, const TextSink& sink);
 
 // A VCD file (timescale 1 ps): IRQ edges as `event` variables, the core's IFR, one running
 // flag per CPU context, one level per FIFO. Changes are written in time order, one value per
 // variable and time (the last one recorded), only when the value changes.
+void write_waves_vcd(const TraceData& data, const TextSink& sink);
+
+// The same texts whole.
+std::string make_timeline_json(const TraceData& data);
 std::string make_waves_vcd(const TraceData& data);
 
 }  // namespace dm642

@@ -207,8 +207,13 @@ void TraceRecorder::write(const std::string& dir) const {
         std::filesystem::remove(d / "waves.vcd", ec);
         return;
     }
-    write_text_atomic((d / "timeline.json").string(), make_timeline_json(data_));
-    write_text_atomic((d / "waves.vcd").string(), make_waves_vcd(data_));
+    const auto write = [&](const char* name, void (*writer)(const TraceData&, const TextSink&)) {
+        AtomicFileWriter file((d / name).string());
+        writer(data_, [&file](std::string_view text) { file.write(text); });
+        file.commit();
+    };
+    write("timeline.json", write_timeline_json);
+    write("waves.vcd", write_waves_vcd);
 }
 
 }  // namespace dm642

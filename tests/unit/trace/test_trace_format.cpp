@@ -246,6 +246,41 @@ TEST(TraceFormat, VcdWritesOneValuePerTimeAndOnlyChanges) {
     EXPECT_EQ(v.changes.count(id_of(v, "dm642.irq.TINT1")), 0u);  // declared, silent
 }
 
+// A trace of several MiB reaches the sink in pieces of about 1 MiB (not whole), and the
+// pieces joined are still a valid timeline and VCD.
+TEST(TraceFormat, LongTracesReachTheSinkInPieces) {
+    TraceData d = sample();
+    d.spans.clear();
+    for (uint64_t i = 0; i < 150'000; ++i)
+        d.spans.push_back(
+            {2, 1 + static_cast<uint32_t>(i % 2), i * 1'000'000, i * 1'000'000 + 500'000});
+    d.end_ps = 150'000ull * 1'000'000;
+    for (const bool vcd : {false, true}) {
+        std::vector<size_t> pieces;
+        std::string text;
+        const TextSink sink = [&](std::string_view piece) {
+            pieces.push_back(piece.size());
+            text += piece;
+        };
+        if (vcd)
+            write_waves_vcd(d, sink);
+        else
+            write_timeline_json(d, sink);
+        ASSERT_GT(text.size(), size_t{3} << 20) << vcd;
+        EXPECT_GE(pieces.size(), 3u) << vcd;
+        for (size_t i = 0; i + 1 < pieces.size(); ++i)
+            EXPECT_LT(pieces[i], (size_t{1} << 20) + 4096) << vcd << " piece " << i;
+        if (vcd) {
+            const testing::VcdSummary v = check_vcd(text);
+            EXPECT_TRUE(v.errors.empty()) << v.errors.front();
+            EXPECT_EQ(v.changes.at(id_of(v, "dm642.cpu.ranging")), 2u * 150'000u);
+        } else {
+            const nlohmann::json j = nlohmann::json::parse(text);
+            EXPECT_EQ(names_on(j["traceEvents"], 3, "X").size(), 150'000u);
+        }
+    }
+}
+
 // The checkers themselves must catch what they are meant to catch.
 TEST(TraceChecks, TimelineCheckerFindsOverlapsCountersAndMissingFields) {
     const nlohmann::json bad = nlohmann::json::parse(R"({"traceEvents":[
