@@ -258,25 +258,21 @@ void write_timeline_json(const TraceData& data, const TextSink& sink) {
     }
 
     std::vector<Event> events;
-    auto add = [&events](uint64_t t, Event::Source source, size_t index) {
-        events.push_back({t, events.size(), source, index});
+    // Every record of a list, by the member that places it in time.
+    auto add_all = [&events](const auto& list, auto time_member, Event::Source source) {
+        for (size_t i = 0; i < list.size(); ++i)
+            events.push_back({list[i].*time_member, events.size(), source, i});
     };
-    for (size_t i = 0; i < data.spans.size(); ++i)
-        add(data.spans[i].begin_ps, Event::Source::kSpan, i);
-    for (size_t i = 0; i < data.frames.size(); ++i)
-        add(data.frames[i].begin_ps, Event::Source::kFrame, i);
-    for (size_t i = 0; i < data.ownership.size(); ++i)
-        add(data.ownership[i].begin_ps, Event::Source::kOwnership, i);
-    for (size_t i = 0; i < data.races.size(); ++i)
-        add(data.races[i].t_ps, Event::Source::kRace, i);
-    for (size_t i = 0; i < data.irqs.size(); ++i)
-        add(data.irqs[i].t_ps, Event::Source::kIrq, i);
-    for (size_t i = 0; i < data.transfers.size(); ++i)
-        add(data.transfers[i].start_ps, Event::Source::kTransfer, i);
+    using S = Event::Source;
+    add_all(data.spans, &TraceData::Span::begin_ps, S::kSpan);
+    add_all(data.frames, &TraceData::Frame::begin_ps, S::kFrame);
+    add_all(data.ownership, &TraceData::Ownership::begin_ps, S::kOwnership);
+    add_all(data.races, &TraceData::Race::t_ps, S::kRace);
+    add_all(data.irqs, &TraceData::IrqEdge::t_ps, S::kIrq);
+    add_all(data.transfers, &TraceData::Transfer::start_ps, S::kTransfer);
     const std::vector<TraceData::FillSample> fills =
         decimate_fills(data.fills, data.fifos.size(), data.fill_window_ps);
-    for (size_t i = 0; i < fills.size(); ++i)
-        add(fills[i].t_ps, Event::Source::kFill, i);
+    add_all(fills, &TraceData::FillSample::t_ps, S::kFill);
     auto text_of = [&data, &fills](const Event& e) -> std::string {
         switch (e.source) {
             case Event::Source::kSpan: {
@@ -492,16 +488,22 @@ void write_waves_vcd(const TraceData& data, const TextSink& sink) {
     out.flush();
 }
 
-std::string make_timeline_json(const TraceData& data) {
+namespace {
+
+std::string whole_text(void (*writer)(const TraceData&, const TextSink&), const TraceData& data) {
     std::string text;
-    write_timeline_json(data, [&text](std::string_view piece) { text += piece; });
+    writer(data, [&text](std::string_view piece) { text += piece; });
     return text;
 }
 
+}  // namespace
+
+std::string make_timeline_json(const TraceData& data) {
+    return whole_text(write_timeline_json, data);
+}
+
 std::string make_waves_vcd(const TraceData& data) {
-    std::string text;
-    write_waves_vcd(data, [&text](std::string_view piece) { text += piece; });
-    return text;
+    return whole_text(write_waves_vcd, data);
 }
 
 }  // namespace dm642
