@@ -203,6 +203,11 @@ ParamSchema build_schema() {
                  "record and write timeline.json and waves.vcd (false: neither is recorded, "
                  "and stale ones in --out are removed)",
                  "testbench switch"));
+    s.add(choice("run.figures", T::kBool, "true", "", {},
+                 "draw the report's figures: frame_time.svg and fifo_fill.svg (gnuplot) and the "
+                 "Fig. 9 PNGs (false: none is drawn, stale ones in --out are removed, and "
+                 "report.md says so; dm642tb sweep sets false for its points)",
+                 "testbench switch: report figures only, no simulated result depends on it"));
     s.add(choice("run.host_timing", T::kBool, "true", "", {},
                  "after the simulation, time the kernels natively on the first ranged pair: "
                  "report.json host.kernels_ms (Table 3's general-PC column) and host.speed's "

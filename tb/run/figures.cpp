@@ -305,6 +305,16 @@ nlohmann::json write_report_figures(const FigureInputs& in, const RunObservation
     using nlohmann::json;
     const fs::path dir(in.out_dir);
     json figures = {{"plots", json::object()}, {"plots_note", nullptr}, {"fig9", nullptr}};
+    if (!in.draw) {
+        // Files of an earlier run in the same directory would pass for this run's.
+        for (const char* name : {"frame_time.svg", "fifo_fill.svg", "fig9_left.png", "fig9_raw.png",
+                                 "fig9_confidence.png", "fig9_final.png", "fig9_scale.png"}) {
+            std::error_code ec;
+            fs::remove(dir / name, ec);
+        }
+        figures["plots_note"] = kFiguresOffNote;
+        return figures;
+    }
     std::vector<PlotJob> jobs;
     if (!obs.frames.empty())
         jobs.push_back({"frame_time", "frame_time.svg", frame_time_body(in, obs)});

@@ -65,7 +65,12 @@ struct FigureInputs {
     int max_disparity = 0;  // top of the Fig. 9 colour scale (algo.max_disparity)
     // The paper's ranging time (mean of ground_truth.reference_ms.dsp), 0 = none.
     double reference_frame_ms = 0;
+    // run.figures: false draws nothing, removes the figure files of an earlier run in
+    // out_dir, and says so in plots_note (kFiguresOffNote).
+    bool draw = true;
 };
+
+constexpr const char* kFiguresOffNote = "not drawn (run.figures=false)";
 
 // Writes frame_time.svg and fifo_fill.svg with gnuplot (command: $DM642TB_GNUPLOT, default
 // "gnuplot"), and fig9_left.png, fig9_raw.png, fig9_confidence.png, fig9_final.png,

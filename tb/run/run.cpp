@@ -376,12 +376,13 @@ int run_scenario(const RunOptions& options) {
         {"end", rss_end_mb}};
     const std::filesystem::path dir(out_dir);
     {
-        FigureInputs figure_inputs{out_dir, obs.budget_ms, fw_config.pipeline.max_disparity, 0};
+        FigureInputs figure_inputs{out_dir, obs.budget_ms, fw_config.pipeline.max_disparity, 0,
+                                   config.get_bool("run.figures")};
         const auto& ref_dsp = scenario.ground_truth.reference_dsp_ms;
         for (double t : ref_dsp)
             figure_inputs.reference_frame_ms += t / static_cast<double>(ref_dsp.size());
         report["figures"] = write_report_figures(figure_inputs, obs, fill_log);
-        if (report["figures"]["plots_note"].is_string())
+        if (figure_inputs.draw && report["figures"]["plots_note"].is_string())
             std::cerr << "dm642tb: warning: no plots: "
                       << report["figures"]["plots_note"].get<std::string>() << "\n";
     }

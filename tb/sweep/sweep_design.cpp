@@ -136,7 +136,8 @@ void validate_spec(const SweepSpec& spec, const ParamSchema& schema) {
 }
 
 void add_sweep_point_defaults(SweepSpec& spec) {
-    for (const char* const assignment : {"run.trace=false", "run.host_timing=false"}) {
+    for (const char* const assignment :
+         {"run.trace=false", "run.figures=false", "run.host_timing=false"}) {
         const std::string name = name_of_assignment(assignment);
         const bool named =
             std::any_of(spec.sets.begin(), spec.sets.end(),

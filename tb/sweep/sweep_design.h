@@ -68,7 +68,8 @@ void validate_spec(const SweepSpec& spec, const ParamSchema& schema = platform_p
 
 // What a sweep's points do differently from a lone `dm642tb run`, added to spec.sets unless
 // --set or --grid names the parameter: run.trace=false (timeline.json and waves.vcd are ~6 MB
-// per 24-frame point and a point is rerun with `dm642tb run` to look inside it) and
+// per 24-frame point and a point is rerun with `dm642tb run` to look inside it),
+// run.figures=false (a point's own plots and Fig. 9 images; the sweep draws its own) and
 // run.host_timing=false (the native kernel timings describe the host, not the design point,
 // and cost more than a short point's simulation).
 void add_sweep_point_defaults(SweepSpec& spec);

@@ -544,12 +544,17 @@ std::string make_summary_md(const SweepSpec& spec, const std::vector<PointRecord
         "Files: results.csv (one row per point: every KPI and every parameter), "
         "points/<id>/ (each run's outputs), host.csv (host timings, the only columns that "
         "differ between two sweeps of the same inputs).\n";
-    if (std::find(spec.sets.begin(), spec.sets.end(), "run.trace=false") != spec.sets.end()) {
+    std::string left_out;
+    for (const auto& [set, what] :
+         {std::pair{"run.trace=false", "traces"}, std::pair{"run.figures=false", "figures"}}) {
+        if (std::find(spec.sets.begin(), spec.sets.end(), set) != spec.sets.end())
+            left_out += fmt::format("{}{} ({})", left_out.empty() ? "" : " or ", what, set);
+    }
+    if (!left_out.empty()) {
         md += fmt::format(
-            "\nThe points wrote no timeline.json or waves.vcd (run.trace=false); to look inside "
-            "one, run it alone: `dm642tb run {} --set NAME=VALUE... --out DIR` with the "
-            "point's parameters from the table above.\n",
-            spec.scenario_path);
+            "\nThe points wrote no {}; to look inside one, run it alone: `dm642tb run {} --set "
+            "NAME=VALUE... --out DIR` with the point's parameters from the table above.\n",
+            left_out, spec.scenario_path);
     }
     return md;
 }

@@ -232,6 +232,28 @@ struct PaperRow {
 const PaperRow kTable2[] = {{120, 119.54}, {107, 106.50}, {91, 90.75}, {90, 89.69}, {82, 81.67},
                             {81, 81.18},   {75, 75.22},   {73, 73.20}, {67, 66.66}, {64, 64.31}};
 
+TEST(RunReport, FiguresOffDrawsNothingRemovesStaleFiguresAndSaysSo) {
+    const fs::path out = fresh_dir("report_figures_off");
+    run_default(out, "report_figures_on", 1);
+    ASSERT_TRUE(fs::exists(out / "frame_time.svg"));
+    ASSERT_TRUE(fs::exists(out / "fig9_final.png"));
+    const RunResult r = run_dm642tb({"run", kDefault, "--set", "run.frames=1", "--set",
+                                     "run.figures=false", "--out", out.string()},
+                                    "report_figures_off");
+    ASSERT_TRUE(fs::exists(out / "report.json")) << r.err;
+    for (const char* name : {"frame_time.svg", "fifo_fill.svg", "fig9_left.png", "fig9_raw.png",
+                             "fig9_confidence.png", "fig9_final.png", "fig9_scale.png"})
+        EXPECT_FALSE(fs::exists(out / name)) << name;
+    const nlohmann::json figures = load_report(out)["figures"];
+    EXPECT_TRUE(figures["plots"].empty()) << figures.dump();
+    EXPECT_TRUE(figures["fig9"].is_null());
+    EXPECT_EQ(figures["plots_note"], "not drawn (run.figures=false)");
+    const std::string md = slurp((out / "report.md").string());
+    EXPECT_TRUE(has(md, "No plot: not drawn (run.figures=false).")) << md;
+    EXPECT_FALSE(has(md, "## Fig. 9"));
+    EXPECT_FALSE(has(r.err, "no plots")) << r.err;  // asked for, not a warning
+}
+
 TEST(RunReport, SimpleTracePutsTable2SideBySide) {
     const fs::path out = fresh_dir("report_simple");
     const RunResult r = run_dm642tb(

@@ -74,9 +74,16 @@ TEST(SweepCli, ShardsMergedEqualTheWholeSweepAndARerunResumes) {
     EXPECT_FALSE(fs::exists(whole / "points/p0000/waves.vcd"));
     EXPECT_EQ(report("p0000")["config"]["run.host_timing"], false);
     EXPECT_FALSE(report("p0000")["host"].contains("kernels_ms"));
-    EXPECT_NE(md.find("--set run.trace=false --set run.host_timing=false"), std::string::npos)
+    EXPECT_NE(md.find("--set run.trace=false --set run.figures=false --set "
+                      "run.host_timing=false"),
+              std::string::npos)
         << md;
-    EXPECT_NE(md.find("to look inside one, run it alone: `dm642tb run " + kScenario),
+    EXPECT_FALSE(fs::exists(whole / "points/p0000/frame_time.svg"));
+    EXPECT_FALSE(fs::exists(whole / "points/p0000/fig9_final.png"));
+    EXPECT_TRUE(report("p0000")["figures"]["fig9"].is_null());
+    EXPECT_NE(md.find("The points wrote no traces (run.trace=false) or figures "
+                      "(run.figures=false); to look inside one, run it alone: `dm642tb run " +
+                      kScenario),
               std::string::npos)
         << md;
 

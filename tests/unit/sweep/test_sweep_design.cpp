@@ -138,16 +138,17 @@ TEST(SweepDesignGen, PointsSkipTraceAndHostTimingUnlessTheSweepNamesThem) {
     SweepSpec plain = spec_of({"cpu.clock_mhz=500,600"}, SweepDesign::kFull, {"run.frames=2"});
     add_sweep_point_defaults(plain);
     EXPECT_EQ(plain.sets, (std::vector<std::string>{"run.frames=2", "run.trace=false",
-                                                    "run.host_timing=false"}));
+                                                    "run.figures=false", "run.host_timing=false"}));
     add_sweep_point_defaults(plain);  // named now: nothing added twice
-    EXPECT_EQ(plain.sets.size(), 3u);
+    EXPECT_EQ(plain.sets.size(), 4u);
     validate_spec(plain);
     EXPECT_EQ(generate_points(plain)[1].assignments.back(), "cpu.clock_mhz=600");
 
     SweepSpec chosen =
         spec_of({"run.trace=true,false"}, SweepDesign::kFull, {" run.host_timing = true"});
     add_sweep_point_defaults(chosen);
-    EXPECT_EQ(chosen.sets, (std::vector<std::string>{" run.host_timing = true"}));
+    EXPECT_EQ(chosen.sets,
+              (std::vector<std::string>{" run.host_timing = true", "run.figures=false"}));
     validate_spec(chosen);  // a default added beside an axis would be refused here
 }
 
