@@ -275,11 +275,11 @@ namespace {
 // is not the point's result), what finished stays, and the rerun completes the sweep.
 TEST(SweepCli, SecondSignalStopsRunningPointsWhichRunAgainOnResume) {
     const fs::path out = fresh_dir("interrupt2");
-    const std::vector<std::string> args = {"sweep",  kScenario, "--grid", "run.frames=1,24,9,10",
+    const std::vector<std::string> args = {"sweep",  kScenario, "--grid", "run.frames=1,60,9,10",
                                            "--jobs", "1",       "--out",  out.string()};
     const pid_t pid = spawn_dm642tb(args, fs::path(DM642_SYSTEM_OUT) / "logs" / "interrupt2.err");
     ASSERT_GE(pid, 0);
-    // p0001 (24 frames, ~0.4 s in a Release build) is running once p0000 has finished, and
+    // p0001 (60 frames, ~0.3 s in a Release build) is running once p0000 has finished, and
     // still is at the second signal, 100 ms (twenty of the sweep's polls) later: were it done, the
     // sweep could have finished too, and the second signal would meet a process past its
     // handlers (points run forked, so they no longer pay a process start).
