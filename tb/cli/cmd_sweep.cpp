@@ -21,7 +21,10 @@ Command add_sweep_command(CLI::App& app) {
     sub->add_option("--grid", o->grids, "swept parameter name=v1,v2,... (repeatable)")
         ->required()
         ->allow_extra_args(false);
-    sub->add_option("--set", o->sets, "parameter fixed for every point, name=value (repeatable)")
+    sub->add_option("--set", o->sets,
+                    "parameter fixed for every point, name=value (repeatable); unless named "
+                    "here or in --grid, points run with run.trace, run.figures and "
+                    "run.host_timing false")
         ->allow_extra_args(false);
     sub->add_option("--design", o->design,
                     "full (every combination) or ofat (one factor at a time from the first "
