@@ -553,7 +553,8 @@ std::string make_summary_md(const SweepSpec& spec, const std::vector<PointRecord
     if (!left_out.empty()) {
         md += fmt::format(
             "\nThe points wrote no {}; to look inside one, run it alone: `dm642tb run {} --set "
-            "NAME=VALUE... --out DIR` with the point's parameters from the table above.\n",
+            "NAME=VALUE... --out DIR` with the point's levels from the table above and the "
+            "sweep's other --set values.\n",
             left_out, spec.scenario_path);
     }
     return md;
