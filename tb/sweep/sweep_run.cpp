@@ -194,11 +194,15 @@ int run_sweep(const SweepOptions& o) {
     // The sweep's own work needs no OpenCV pool, and without one it stays single-threaded,
     // so its point processes can be forked without exec (SweepOptions::run_forked).
     cv::setNumThreads(1);
-    // Decoded here once, the scenario's images reach every forked point through the cache.
-    enable_image_cache();
+    // Decoded here once, the scenario's images reach every forked point through the cache;
+    // points exec'ed instead (SweepOptions::run_binary, no run_forked) would not inherit them.
+    const bool forks_points = o.run_binary.empty() && o.run_forked;
+    if (forks_points)
+        enable_image_cache();
     const Scenario scenario = load_scenario(o.scenario_path);
     spec.scenario_name = scenario.name;
-    decode_frame_images(scenario);
+    if (forks_points)
+        decode_frame_images(scenario);
 
     // Every point's full configuration is settled before anything runs, so a combination the
     // run would refuse (e.g. a calibration that no longer fits the capture) is exit 2 up front.
