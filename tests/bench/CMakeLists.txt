@@ -5,8 +5,13 @@ if(DM642_BUILD_BENCHMARKS)
     foreach(source IN LISTS bench_sources)
         get_filename_component(name ${source} NAME_WE)
         add_executable(${name} ${source})
-        # The kernels only: a benchmark never enters SystemC (and has no sc_main for it).
-        target_link_libraries(${name} PRIVATE dm642_kernels benchmark::benchmark)
+        if(name MATCHES "^bench_sc_")
+            # bench_sc_*: SystemC itself, no model (its sc_main runs the benchmarks).
+            target_link_libraries(${name} PRIVATE dm642_systemc benchmark::benchmark)
+        else()
+            # The kernels only: these never enter SystemC (and have no sc_main for it).
+            target_link_libraries(${name} PRIVATE dm642_kernels benchmark::benchmark)
+        endif()
         target_compile_definitions(${name} PRIVATE DM642_TEST_DATA="${DM642_TEST_DATA}")
         dm642_target(${name})
     endforeach()
