@@ -1,8 +1,8 @@
 // What one SystemC process activation costs on this host: the floor under any model that
-// spends an event per transfer (docs/performance.md "Sixteenth session: the
-// scheduler's floor under the burst level"). The burst-level
-// capture path activates SystemC processes several times per EDMA transfer request, so this
-// bounds from below what that level can cost per TR, whatever the models do inside.
+// spends an event per transfer (docs/performance.md "Sixteenth session: the scheduler's
+// floor under the burst level"). The burst-level capture path activates SystemC processes
+// several times per EDMA transfer request, so this bounds from below what that level can
+// cost per TR, whatever the models do inside.
 //
 //   MethodNextTrigger  an SC_METHOD that re-arms itself with next_trigger(t)
 //   MethodTimedEvent   an SC_METHOD sensitive to its own event, notified with a delay
