@@ -111,6 +111,61 @@ ImageCache& image_cache() {
     return cache;
 }
 
+// The cached entry for (path, flags), or nullptr; drops an entry whose file changed.
+const CachedImage* find_cached(ImageCache& cache, const std::string& path, int flags,
+                               uintmax_t file_bytes, fs::file_time_type modified) {
+    const auto hit = std::find_if(cache.entries.begin(), cache.entries.end(), [&](const auto& e) {
+        return e.path == path && e.flags == flags;
+    });
+    if (hit == cache.entries.end())
+        return nullptr;
+    if (hit->file_bytes == file_bytes && hit->modified == modified)
+        return &*hit;
+    cache.bytes -= hit->image.total() * hit->image.elemSize();  // the file changed
+    cache.entries.erase(hit);
+    return nullptr;
+}
+
+// The file's size and modification time, the cache's key beside path and flags; false when
+// the file system cannot say (then nothing is cached).
+bool file_stamp(const std::string& path, uintmax_t& file_bytes, fs::file_time_type& modified) {
+    std::error_code ec;
+    file_bytes = fs::file_size(path, ec);
+    if (ec)
+        return false;
+    modified = fs::last_write_time(path, ec);
+    return !ec;
+}
+
+// Keeps `image` under (path, flags) while the cache has room; returns whether it did.
+bool remember(ImageCache& cache, const std::string& path, int flags, uintmax_t file_bytes,
+              fs::file_time_type modified, const cv::Mat& image) {
+    const size_t bytes = image.total() * image.elemSize();
+    if (image.empty() || cache.bytes + bytes > kImageCacheBytes)
+        return false;
+    cache.bytes += bytes;
+    cache.entries.push_back({path, flags, file_bytes, modified, image});
+    return true;
+}
+
+// What read_image and read_image_shared share: `copy` says whether a cached image is cloned.
+cv::Mat cached_read(const std::string& path, int flags, bool copy) {
+    ImageCache& cache = image_cache();
+    uintmax_t file_bytes = 0;
+    fs::file_time_type modified;
+    if (!cache.enabled || !file_stamp(path, file_bytes, modified))
+        return cv::imread(path, flags);
+    if (const CachedImage* hit = find_cached(cache, path, flags, file_bytes, modified))
+        return copy ? hit->image.clone() : hit->image;
+    cv::Mat image = cv::imread(path, flags);
+    if (!remember(cache, path, flags, file_bytes, modified, image))
+        return image;
+    return copy ? image.clone() : image;
+}
+
+// load_grey_image's entries: after every imread flag, so no read_image call can match them.
+constexpr int kValidatedGrey = 1 << 30;
+
 }  // namespace
 
 void enable_image_cache() {
@@ -118,30 +173,11 @@ void enable_image_cache() {
 }
 
 cv::Mat read_image(const std::string& path, int flags) {
-    ImageCache& cache = image_cache();
-    if (!cache.enabled)
-        return cv::imread(path, flags);
-    std::error_code ec;
-    const uintmax_t file_bytes = fs::file_size(path, ec);
-    const fs::file_time_type modified = ec ? fs::file_time_type() : fs::last_write_time(path, ec);
-    if (ec)
-        return cv::imread(path, flags);
-    const auto hit = std::find_if(cache.entries.begin(), cache.entries.end(), [&](const auto& e) {
-        return e.path == path && e.flags == flags;
-    });
-    if (hit != cache.entries.end()) {
-        if (hit->file_bytes == file_bytes && hit->modified == modified)
-            return hit->image.clone();
-        cache.bytes -= hit->image.total() * hit->image.elemSize();  // the file changed
-        cache.entries.erase(hit);
-    }
-    cv::Mat image = cv::imread(path, flags);
-    const size_t bytes = image.total() * image.elemSize();
-    if (image.empty() || cache.bytes + bytes > kImageCacheBytes)
-        return image;
-    cache.bytes += bytes;
-    cache.entries.push_back({path, flags, file_bytes, modified, image});
-    return image.clone();
+    return cached_read(path, flags, true);
+}
+
+cv::Mat read_image_shared(const std::string& path, int flags) {
+    return cached_read(path, flags, false);
 }
 
 AtomicFileWriter::AtomicFileWriter(const std::string& path)
@@ -184,7 +220,9 @@ void AtomicFileWriter::commit() {
     }
 }
 
-cv::Mat load_grey_image(const std::string& path, const std::string& role) {
+namespace {
+
+cv::Mat decode_grey_image(const std::string& path, const std::string& role) {
     std::error_code ec;
     if (path.empty())
         throw_input_error("", role, "no image file given");
@@ -247,6 +285,21 @@ cv::Mat load_grey_image(const std::string& path, const std::string& role) {
     if (grey.cols <= 0 || grey.rows <= 0)
         throw_input_error(path, role, "image has no pixels");
     return grey;
+}
+
+}  // namespace
+
+cv::Mat load_grey_image(const std::string& path, const std::string& role) {
+    ImageCache& cache = image_cache();
+    uintmax_t file_bytes = 0;
+    fs::file_time_type modified;
+    if (!cache.enabled || path.empty() || !file_stamp(path, file_bytes, modified))
+        return decode_grey_image(path, role);
+    if (const CachedImage* hit = find_cached(cache, path, kValidatedGrey, file_bytes, modified))
+        return hit->image.clone();
+    cv::Mat grey = decode_grey_image(path, role);
+    remember(cache, path, kValidatedGrey, file_bytes, modified, grey);
+    return grey.clone();
 }
 
 StereoPair load_stereo_pair(const std::string& left_path, const std::string& right_path) {

@@ -31,9 +31,16 @@ struct StereoPair {
 // its points, which inherit the decoded images instead of decoding them again
 // (docs/performance.md "Sweep throughput"). At most kImageCacheBytes are kept; past that,
 // images are decoded on every call.
+// load_grey_image goes through the same cache: a validated grey image is kept with its
+// checks done, so a forked point's scenario validation neither reads nor decodes the file.
 constexpr size_t kImageCacheBytes = size_t{512} << 20;
 void enable_image_cache();
 cv::Mat read_image(const std::string& path, int flags);
+// read_image without the copy when the image comes from the cache: the Mat shares the cached
+// pixels, so the caller must not write into them. Every call (and every forked process) then
+// sees the same buffer, which is what lets the cameras find encodings prepared ahead
+// (EncodedFrameCache::share).
+cv::Mat read_image_shared(const std::string& path, int flags);
 
 // Both images of a pair, with a size mismatch reported as an InputError naming both files.
 StereoPair load_stereo_pair(const std::string& left_path, const std::string& right_path);

@@ -47,6 +47,27 @@ inline bool keep_freed_memory_for_reuse() {
 #endif
 }
 
+// Runs `work` with glibc's default mmap threshold (128 KiB) instead of
+// keep_freed_memory_for_reuse()'s, then restores the policy. A block of 128 KiB or more that
+// finds no free space in the heap gets a mapping of its own, and goes back to the kernel
+// when freed instead of staying in the heap. For a process that forks afterwards
+// (a sweep preparing its points' inputs): a child reusing a freed block of the parent's
+// heap pays a copy-on-write fault for every page it writes, where fresh memory would be
+// faulted in per huge page (back_heap_growth_with_huge_pages). Blocks `work` keeps stay
+// mappings of their own, which a child only reads. Under AddressSanitizer or with another C
+// library it just runs `work`.
+template <class Work>
+void with_large_blocks_unmapped_when_freed(Work&& work) {
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+    constexpr int kGlibcDefaultMmapThreshold = 128 << 10;
+    struct Restore {
+        ~Restore() { keep_freed_memory_for_reuse(); }
+    } restore;
+    mallopt(M_MMAP_THRESHOLD, kGlibcDefaultMmapThreshold);
+#endif
+    work();
+}
+
 // For a process that will touch tens of MiB of heap (`dm642tb run`: the kernels' maps, the
 // trace): grows the heap's top by `reserve` bytes once and advises that range for
 // transparent huge pages, so its first touches fault per 2 MiB instead of per 4 KiB

@@ -36,6 +36,12 @@ const EncodedFrame& EncodedFrameCache::get(const cv::Mat& image) {
             return entries_.front().frame;
         }
     }
+    for (const Entry& shared : shared_entries()) {
+        if (same_image(shared.image, image)) {
+            ++hits_;
+            return shared.frame;
+        }
+    }
     ++misses_;
     // Encode before evicting so a throwing fit_to_pal leaves the cache as it was.
     Entry entry;
@@ -45,6 +51,33 @@ const EncodedFrame& EncodedFrameCache::get(const cv::Mat& image) {
         entries_.pop_back();
     entries_.push_front(std::move(entry));
     return entries_.front().frame;
+}
+
+std::list<EncodedFrameCache::Entry>& EncodedFrameCache::shared_entries() {
+    static std::list<Entry> entries;
+    return entries;
+}
+
+void EncodedFrameCache::share(const cv::Mat& image) {
+    std::list<Entry>& shared = shared_entries();
+    if (image.empty() || image.u == nullptr || shared.size() >= kSharedCapacity)
+        return;
+    for (const Entry& e : shared) {
+        if (same_image(e.image, image))
+            return;
+    }
+    Entry entry;
+    encode(image, entry.frame);
+    entry.image = image;
+    shared.push_back(std::move(entry));
+}
+
+size_t EncodedFrameCache::shared_size() {
+    return shared_entries().size();
+}
+
+void EncodedFrameCache::clear_shared() {
+    shared_entries().clear();
 }
 
 }  // namespace dm642

@@ -39,8 +39,19 @@ public:
     // foreign memory, which cannot be pinned, is encoded every time). Callers that
     // write into a cached image in place must clear() first. The reference stays valid until
     // the next get() or clear().
+    // After the cache's own entries, get() looks among the shared encodings.
     const EncodedFrame& get(const cv::Mat& image);
     void clear() { entries_.clear(); }
+
+    // Encodes `image` once for every cache of this process and of the processes it forks
+    // afterwards (a sweep's points inherit them instead of encoding their cameras' images
+    // again, docs/performance.md "Sweep throughput"). Keyed and pinned as get()'s entries, so
+    // it only helps callers that pass this very buffer (kernels/io.h read_image_shared). At
+    // most kSharedCapacity images are kept; past that, share() does nothing. Not thread-safe.
+    static constexpr size_t kSharedCapacity = 16;
+    static void share(const cv::Mat& image);
+    static size_t shared_size();
+    static void clear_shared();
 
     size_t size() const { return entries_.size(); }
     uint64_t hits() const { return hits_; }
@@ -52,6 +63,7 @@ private:
         EncodedFrame frame;
     };
     static bool same_image(const cv::Mat& a, const cv::Mat& b);
+    static std::list<Entry>& shared_entries();
 
     size_t capacity_;
     std::list<Entry> entries_;  // most recently used first

@@ -17,6 +17,7 @@
 #include "models/board/board.h"
 #include "models/core/host_allocator.h"
 #include "models/core/host_process.h"
+#include "models/tvp5150/frame_cache.h"
 #include "tb/firmware/ranging_firmware.h"
 #include "tb/run/checks.h"
 #include "tb/run/fault_checks.h"
@@ -74,8 +75,8 @@ void refuse_timing_faults_at_field_level(const Scenario& scenario) {
 std::vector<std::array<cv::Mat, 2>> decode_frame_images(const Scenario& scenario) {
     std::vector<std::array<cv::Mat, 2>> images;
     for (const ImagePair& p : scenario.frames.pairs) {
-        std::array<cv::Mat, 2> pair = {read_image(p.left, cv::IMREAD_COLOR),
-                                       read_image(p.right, cv::IMREAD_COLOR)};
+        std::array<cv::Mat, 2> pair = {read_image_shared(p.left, cv::IMREAD_COLOR),
+                                       read_image_shared(p.right, cv::IMREAD_COLOR)};
         for (unsigned cam = 0; cam < 2; ++cam) {
             if (pair[cam].empty())
                 throw InputError((cam == 0 ? p.left : p.right) +
@@ -84,6 +85,13 @@ std::vector<std::array<cv::Mat, 2>> decode_frame_images(const Scenario& scenario
         images.push_back(pair);
     }
     return images;
+}
+
+void prepare_images_for_forked_runs(const Scenario& scenario) {
+    for (const std::array<cv::Mat, 2>& pair : decode_frame_images(scenario)) {
+        for (const cv::Mat& image : pair)
+            EncodedFrameCache::share(image);
+    }
 }
 
 int run_scenario(const RunOptions& options) {

@@ -22,6 +22,7 @@
 
 #include "kernels/errors.h"
 #include "kernels/io.h"
+#include "models/core/host_allocator.h"
 #include "tb/run/run.h"
 #include "tb/scenario/scenario.h"
 #include "tb/sweep/sweep_design.h"
@@ -194,15 +195,21 @@ int run_sweep(const SweepOptions& o) {
     // The sweep's own work needs no OpenCV pool, and without one it stays single-threaded,
     // so its point processes can be forked without exec (SweepOptions::run_forked).
     cv::setNumThreads(1);
-    // Decoded here once, the scenario's images reach every forked point through the cache;
-    // points exec'ed instead (SweepOptions::run_binary, no run_forked) would not inherit them.
+    // Decoded and encoded for the cameras here once, the scenario's images reach every forked
+    // point through the caches; points exec'ed instead (SweepOptions::run_binary, no
+    // run_forked) would not inherit them.
     const bool forks_points = o.run_binary.empty() && o.run_forked;
     if (forks_points)
         enable_image_cache();
-    const Scenario scenario = load_scenario(o.scenario_path);
+    Scenario scenario;
+    // What the driver decodes and encodes here and then frees must not stay in its heap, where
+    // every point would copy each page it reuses (host_allocator.h).
+    with_large_blocks_unmapped_when_freed([&] {
+        scenario = load_scenario(o.scenario_path);
+        if (forks_points)
+            prepare_images_for_forked_runs(scenario);
+    });
     spec.scenario_name = scenario.name;
-    if (forks_points)
-        decode_frame_images(scenario);
 
     // Every point's full configuration is settled before anything runs, so a combination the
     // run would refuse (e.g. a calibration that no longer fits the capture) is exit 2 up front.

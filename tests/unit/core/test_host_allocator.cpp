@@ -57,6 +57,37 @@ TEST(HostAllocator, AFreedMapIsReusedWithoutNewPageFaults) {
     EXPECT_LT(again, first / 10) << "first " << first << " faults, again " << again;
 }
 
+// A sweep's driver prepares its points' inputs inside with_large_blocks_unmapped_when_freed:
+// a block freed there must go back to the kernel (so a forked point never reuses, and copies,
+// the driver's pages), and afterwards the policy must hold again. The same 4 MiB block, freed
+// inside and allocated again, faults in anew; after the call a freed block is reused.
+TEST(HostAllocator, BlocksFreedWhileUnmappingAreFaultedInAgainAndThePolicyReturns) {
+    if (!kPolicyApplies)
+        GTEST_SKIP() << "AddressSanitizer's allocator";
+    ASSERT_TRUE(keep_freed_memory_for_reuse());
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+    // Earlier tests of this process may have left free space at the heap's top, which serves
+    // a block before any threshold is asked; the blocks here must need new memory.
+    malloc_trim(0);
+#endif
+    constexpr size_t kMap = 4 << 20;
+    long inside_first = 0;
+    long inside_again = 0;
+    with_large_blocks_unmapped_when_freed([&] {
+        inside_first = touch_and_free(kMap);
+        inside_again = touch_and_free(kMap);
+    });
+    ASSERT_GT(inside_first, 0);
+    EXPECT_GT(inside_again, inside_first / 2)
+        << "first " << inside_first << " faults, again " << inside_again;
+    // The first block after the call may find heap pages faulted in earlier; the second one
+    // reuses the first's either way: a tenth of its 1 024 pages is the bound.
+    const long after_first = touch_and_free(kMap);
+    const long after_again = touch_and_free(kMap);
+    EXPECT_LT(after_again, static_cast<long>(kMap / 4096 / 10))
+        << "first " << after_first << " faults, again " << after_again;
+}
+
 // The VmFlags of the mapping that holds `address` (/proc/self/smaps), empty when not found.
 std::string vm_flags_of(const void* address) {
     std::ifstream smaps("/proc/self/smaps");

@@ -176,6 +176,39 @@ TEST_F(IoTest, ImageCacheGivesOwnCopiesKeyedByFileSizeAndTime) {
     EXPECT_TRUE(read_image(file, cv::IMREAD_COLOR).empty());
 }
 
+// What forked sweep points rely on: shared reads hand out the cached buffer itself (the
+// cameras find their prepared encodings by its address), and a validated grey image is kept
+// so a point's scenario check reads no file. Without the cache, every read decodes anew.
+TEST_F(IoTest, SharedReadsGiveTheCachedBufferAndGreyLoadsReadTheFileOnce) {
+    const std::string file = path("s.ppm");
+    const cv::Mat first(6, 8, CV_8UC3, cv::Scalar(10, 20, 30));
+    ASSERT_TRUE(cv::imwrite(file, first));
+    const auto written = fs::last_write_time(file);
+    {
+        const cv::Mat a = read_image_shared(file, cv::IMREAD_COLOR);
+        const cv::Mat b = read_image_shared(file, cv::IMREAD_COLOR);
+        EXPECT_NE(a.data, b.data);
+    }
+    enable_image_cache();
+    const cv::Mat a = read_image_shared(file, cv::IMREAD_COLOR);
+    const cv::Mat b = read_image_shared(file, cv::IMREAD_COLOR);
+    EXPECT_EQ(a.data, b.data);
+    EXPECT_EQ(cv::norm(a, first, cv::NORM_INF), 0.0);
+    EXPECT_NE(read_image(file, cv::IMREAD_COLOR).data, a.data);  // read_image still copies
+
+    const cv::Mat grey = load_grey_image(file, "left");
+    // Garbage of the same length under the same time: served from the cache, each call its
+    // own copy. Read again, this file would be refused.
+    const auto bytes = static_cast<size_t>(fs::file_size(file));
+    std::ofstream(file, std::ios::binary | std::ios::trunc) << std::string(bytes, 'x');
+    fs::last_write_time(file, written);
+    const cv::Mat again = load_grey_image(file, "left");
+    EXPECT_EQ(cv::norm(again, grey, cv::NORM_INF), 0.0);
+    EXPECT_NE(again.data, grey.data);
+    fs::last_write_time(file, written + std::chrono::seconds(1));
+    EXPECT_THROW(load_grey_image(file, "left"), InputError);
+}
+
 TEST(DisparityPng, KittiEncodingKeepsZeroDistinctFromNone) {
     cv::Mat d(1, 7, CV_32FC1);
     d.at<float>(0, 0) = kNoDisparity;

@@ -141,6 +141,47 @@ TEST(FrameCache, BadImageThrowsAndLeavesTheCacheIntact) {
     EXPECT_EQ(cache.hits(), 1u);
 }
 
+// A sweep shares its images' encodings before forking its points: every cache of the process
+// then serves that very buffer without encoding it (the lines of a fresh encoding), the
+// reference path (capacity 0) still encodes, and the same pixels in another buffer are
+// another image.
+TEST(FrameCache, SharedEncodingsServeEveryCacheOfTheProcess) {
+    const cv::Mat image = noise_image(288, 384, CV_8UC3, 11);
+    EncodedFrameCache::share(image);
+    EncodedFrameCache::share(image);  // once per buffer
+    EXPECT_EQ(EncodedFrameCache::shared_size(), 1u);
+    for (int camera = 0; camera < 2; ++camera) {
+        EncodedFrameCache cache;
+        expect_lines_of(cache.get(image), image);
+        EXPECT_EQ(cache.hits(), 1u);
+        EXPECT_EQ(cache.misses(), 0u);
+        EXPECT_EQ(cache.size(), 0u);  // served from the shared store, not copied into its own
+        const cv::Mat copy = image.clone();
+        expect_lines_of(cache.get(copy), copy);
+        EXPECT_EQ(cache.misses(), 1u);
+    }
+    EncodedFrameCache reference(0);
+    expect_lines_of(reference.get(image), image);
+    EXPECT_EQ(reference.misses(), 1u);
+    EncodedFrameCache::clear_shared();
+    EXPECT_EQ(EncodedFrameCache::shared_size(), 0u);
+    EncodedFrameCache after;
+    after.get(image);
+    EXPECT_EQ(after.misses(), 1u);
+}
+
+TEST(FrameCache, SharingStopsAtItsCapacity) {
+    std::vector<cv::Mat> images;
+    for (unsigned i = 0; i <= EncodedFrameCache::kSharedCapacity; ++i) {
+        images.push_back(noise_image(16, 16, CV_8UC1, i));
+        EncodedFrameCache::share(images.back());
+    }
+    EXPECT_EQ(EncodedFrameCache::shared_size(), EncodedFrameCache::kSharedCapacity);
+    EncodedFrameCache cache;
+    expect_lines_of(cache.get(images.back()), images.back());  // the one past capacity
+    EXPECT_EQ(cache.misses(), 1u);
+}
+
 TEST(TimingCodeSearch, MatchesTheByteScanOnEncodedAndAdversarialStreams) {
     std::vector<std::vector<uint8_t>> streams;
     streams.push_back(reference_lines(noise_image(576, 720, CV_8UC1, 7), nullptr));
