@@ -39,7 +39,8 @@ public:
     // foreign memory, which cannot be pinned, is encoded every time). Callers that
     // write into a cached image in place must clear() first. The reference stays valid until
     // the next get() or clear().
-    // After the cache's own entries, get() looks among the shared encodings.
+    // After the cache's own entries, get() looks among the shared encodings (share(); a
+    // reference to one of those stays valid until clear_shared(), which clear() leaves alone).
     const EncodedFrame& get(const cv::Mat& image);
     void clear() { entries_.clear(); }
 
