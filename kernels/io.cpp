@@ -148,19 +148,26 @@ bool remember(ImageCache& cache, const std::string& path, int flags, uintmax_t f
     return true;
 }
 
-// What read_image and read_image_shared share: `copy` says whether a cached image is cloned.
-cv::Mat cached_read(const std::string& path, int flags, bool copy) {
+// What read_image, read_image_shared and load_grey_image share: the entry under (path, key)
+// while the file's stamp still matches it, otherwise decode() (kept when the cache has room);
+// `copy` says whether a caller gets its own clone of a kept image.
+template <class Decode>
+cv::Mat through_cache(const std::string& path, int key, bool copy, Decode decode) {
     ImageCache& cache = image_cache();
     uintmax_t file_bytes = 0;
     fs::file_time_type modified;
     if (!cache.enabled || !file_stamp(path, file_bytes, modified))
-        return cv::imread(path, flags);
-    if (const CachedImage* hit = find_cached(cache, path, flags, file_bytes, modified))
+        return decode();
+    if (const CachedImage* hit = find_cached(cache, path, key, file_bytes, modified))
         return copy ? hit->image.clone() : hit->image;
-    cv::Mat image = cv::imread(path, flags);
-    if (!remember(cache, path, flags, file_bytes, modified, image))
+    cv::Mat image = decode();
+    if (!remember(cache, path, key, file_bytes, modified, image))
         return image;
     return copy ? image.clone() : image;
+}
+
+cv::Mat cached_read(const std::string& path, int flags, bool copy) {
+    return through_cache(path, flags, copy, [&] { return cv::imread(path, flags); });
 }
 
 // load_grey_image's entries: after every imread flag, so no read_image call can match them.
@@ -290,16 +297,8 @@ cv::Mat decode_grey_image(const std::string& path, const std::string& role) {
 }  // namespace
 
 cv::Mat load_grey_image(const std::string& path, const std::string& role) {
-    ImageCache& cache = image_cache();
-    uintmax_t file_bytes = 0;
-    fs::file_time_type modified;
-    if (!cache.enabled || path.empty() || !file_stamp(path, file_bytes, modified))
-        return decode_grey_image(path, role);
-    if (const CachedImage* hit = find_cached(cache, path, kValidatedGrey, file_bytes, modified))
-        return hit->image.clone();
-    cv::Mat grey = decode_grey_image(path, role);
-    remember(cache, path, kValidatedGrey, file_bytes, modified, grey);
-    return grey.clone();
+    // A path the file system cannot stamp (empty, missing, ...) is decoded, which says why.
+    return through_cache(path, kValidatedGrey, true, [&] { return decode_grey_image(path, role); });
 }
 
 StereoPair load_stereo_pair(const std::string& left_path, const std::string& right_path) {
